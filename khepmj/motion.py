@@ -1,0 +1,33 @@
+"""Motion calibration: the one place where MuJoCo time meets the paper's control steps.
+
+Khepera Simulator 2.0 (the paper's simulator) moves the robot 5 mm per step at full
+speed and turns it on the spot by 0.2 rad per step. Here one control step is
+SUBSTEPS physics steps of TIMESTEP_S; the wheel speed is chosen so that "forward"
+covers FORWARD_MM_PER_STEP. Both wheels run at the same magnitude for every action,
+so a turn on the spot (wheel base 50 mm) turns by 2 * 5 / 50 = 0.2 rad per step.
+
+Trade-off (docs/PERFORMANCE.md): one 10 ms physics step per control step is the
+cheapest setting that is stable under full-speed reversals every step and keeps the
+calibration within 2 %; 20 ms steps sink the wheels 4 mm into the soft floor contact
+and 2 substeps double the cost of every evaluation.
+"""
+
+TIMESTEP_S = 0.01
+SUBSTEPS = 1
+CONTROL_PERIOD_S = TIMESTEP_S * SUBSTEPS
+
+FORWARD_MM_PER_STEP = 5.0
+WHEEL_RADIUS_MM = 6.5
+WHEEL_BASE_MM = 50.0
+# Measured in the empty arena (tests/test_motion.py): the soft wheel-floor contact
+# creeps by about 1.2 %; this factor puts the median forward step back on 5 mm.
+SLIP_COMPENSATION = 1.0117
+
+WHEEL_SPEED_RAD_S = (
+    FORWARD_MM_PER_STEP / CONTROL_PERIOD_S / WHEEL_RADIUS_MM * SLIP_COMPENSATION
+)
+
+# The paper's four actions, in its order, as (left, right) wheel directions.
+FORWARD, BACK, TURN_RIGHT, TURN_LEFT = 0, 1, 2, 3
+ACTION_NAMES = ("forward", "back", "turn right", "turn left")
+ACTION_WHEELS = ((1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0))

@@ -1,0 +1,78 @@
+"""The Khepera Simulator 2.0 sensor models on MuJoCo readings (see docs/MODEL.md).
+
+IR proximity: counts 0..1023 from the rangefinder distance of each sensor, through
+a curve shaped like that simulator's three-ray sum for a wall square to the sensor
+(1023 touching, falling monotonically to 0 at 60 mm). Ambient light: 500 in the
+dark, minus cos(1.5 * angle) * (250 - d) / 250 * 450 for every lamp within 250 mm
+and 60 degrees of the sensor axis, clamped at 50. Noise as in that simulator.
+"""
+
+import numpy as np
+
+from khepmj import noise
+
+IR_MAX = 1023.0
+IR_RANGE_MM = 60.0
+# distance from the sensor (mm) -> counts; the simulator's centre-ray table
+# (900, 750, 650, 160, 40 at 12, 20, 32, 44, 58 mm) plus its two side rays
+# (1023, 800, 600, 400, 60 at 6, 11, 19, 30, 44 mm), clipped and made continuous
+IR_CURVE_MM = np.array([0.0, 6.0, 12.0, 20.0, 30.0, 40.0, 50.0, 60.0])
+IR_CURVE_COUNTS = np.array([1023.0, 1023.0, 1000.0, 880.0, 640.0, 330.0, 110.0, 0.0])
+IR_DARK_MAX = 6  # "nothing sensed" reads as a random 0..6
+
+LIGHT_DARK = 500.0
+LIGHT_MIN = 50.0
+LIGHT_RANGE_MM = 250.0
+LIGHT_HALF_ANGLE = np.deg2rad(60.0)
+LIGHT_DEPTH = 450.0
+
+
+def ir_counts(distance_mm: np.ndarray, u: np.ndarray | None) -> np.ndarray:
+    """IR readings (B, 8) from rangefinder distances in mm (negative: nothing within cutoff).
+
+    u: uniforms (B, 8) in [0, 1) for the noise, or None for the noise-free curve.
+    """
+    d = np.asarray(distance_mm, dtype=float)
+    sensed = (d >= 0.0) & (d < IR_RANGE_MM)
+    counts = np.interp(np.where(sensed, d, IR_RANGE_MM), IR_CURVE_MM, IR_CURVE_COUNTS)
+    if u is None:
+        return np.where(sensed, counts, 0.0)
+    noisy = np.minimum(counts * (0.9 + 0.2 * u), IR_MAX)
+    dark = np.floor(u * (IR_DARK_MAX + 1))
+    return np.where(sensed & (counts > 0.0), noisy, dark)
+
+
+def sensor_poses(x_mm, y_mm, heading, sensor_pos_mm, sensor_angle):
+    """Sensor positions (B, 8, 2) in mm and facing angles (B, 8) in the arena frame."""
+    c, s = np.cos(heading)[:, None], np.sin(heading)[:, None]
+    px = x_mm[:, None] + c * sensor_pos_mm[None, :, 0] - s * sensor_pos_mm[None, :, 1]
+    py = y_mm[:, None] + s * sensor_pos_mm[None, :, 0] + c * sensor_pos_mm[None, :, 1]
+    return np.stack([px, py], -1), heading[:, None] + sensor_angle[None, :]
+
+
+def light_readings(sensor_xy, sensor_dir, lamps_mm, u, visible=None) -> np.ndarray:
+    """Ambient light (B, 8); lamps_mm (L, 2); visible: optional (B, 8, L) occlusion mask."""
+    delta = lamps_mm[None, None, :, :] - sensor_xy[:, :, None, :]
+    d = np.hypot(delta[..., 0], delta[..., 1])
+    angle = np.arctan2(delta[..., 1], delta[..., 0]) - sensor_dir[:, :, None]
+    angle = (angle + np.pi) % (2 * np.pi) - np.pi
+    lit = (d < LIGHT_RANGE_MM) & (np.abs(angle) < LIGHT_HALF_ANGLE)
+    if visible is not None:
+        lit &= visible
+    dim = np.where(lit, np.cos(1.5 * angle) * (LIGHT_RANGE_MM - d) / LIGHT_RANGE_MM * LIGHT_DEPTH, 0.0)
+    light = np.maximum(LIGHT_DARK - dim.sum(-1), LIGHT_MIN)
+    if u is None:
+        return light
+    return light * (0.95 + 0.1 * u)
+
+
+def read(state_ir_m, x_mm, y_mm, heading, world, keys, step, occlusion=False, noisy=True):
+    """All 16 readings for a batch: (ir (B, 8), light (B, 8), motor uniforms (B, 2) or None)."""
+    u = noise.uniform(keys, step) if noisy else None
+    ir = ir_counts(state_ir_m * 1000.0, None if u is None else u[:, noise.IR_CHANNELS])
+    xy, direction = sensor_poses(x_mm, y_mm, heading, world.sensor_pos_mm, world.sensor_angle)
+    visible = None
+    if occlusion:
+        visible = ~world.footprints.segment_blocked(xy[:, :, None, :], world.lamps_mm[None, None])
+    light = light_readings(xy, direction, world.lamps_mm, None if u is None else u[:, noise.LIGHT_CHANNELS], visible)
+    return ir, light, None if u is None else u[:, noise.MOTOR_CHANNELS]

@@ -1,0 +1,230 @@
+"""Closed-loop batched evaluation: many robots stepped in lockstep by mujoco.rollout.
+
+One call of Rollout advances every active robot by one control step on all cores;
+between calls numpy reads the sensors and runs the MLP for the whole batch. A robot
+leaves the batch when it reaches the goal or runs out of steps, and stops costing
+time. A job's result depends only on the job and the world (noise is keyed by the
+job's seed, the MLP never mixes rows, rollouts are per-robot).
+"""
+
+import os
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+from mujoco import rollout as mj_rollout
+
+from khepmj import controller, motion, noise, sensors
+from khepmj.errors import KhepmjError
+from khepmj.fitness import MAX_STEPS, fitness
+from khepmj.world import World
+
+GOAL_RADIUS_MM = 50.0  # centre of the robot within 50 mm of the lamp: the 55 mm robot touches its 34 mm base
+
+
+@dataclass
+class Jobs:
+    """Evaluation jobs: (genome index, start x mm, start y mm, heading rad, noise seed) each."""
+
+    genome: np.ndarray
+    x_mm: np.ndarray
+    y_mm: np.ndarray
+    heading: np.ndarray
+    noise_seed: np.ndarray
+
+    @classmethod
+    def make(cls, genome, x_mm, y_mm, heading, noise_seed) -> "Jobs":
+        arrays = np.broadcast_arrays(genome, x_mm, y_mm, heading, noise_seed)
+        return cls(arrays[0].astype(np.int64).ravel(), *(a.astype(float).ravel() for a in arrays[1:4]),
+                   arrays[4].astype(np.uint64).ravel())
+
+    def __len__(self) -> int:
+        return len(self.genome)
+
+    def take(self, index) -> "Jobs":
+        return Jobs(*(a[index] for a in self.astuple()))
+
+    def astuple(self):
+        return (self.genome, self.x_mm, self.y_mm, self.heading, self.noise_seed)
+
+    @staticmethod
+    def concatenate(parts) -> "Jobs":
+        parts = list(parts)
+        return Jobs(*(np.concatenate(c) for c in zip(*(p.astuple() for p in parts))))
+
+
+@dataclass
+class Outcomes:
+    """Per job: distance to the goal when the robot stopped (mm), control steps taken,
+    whether it reached the goal, and (when asked) its path as (steps + 1, 3) arrays of
+    x mm, y mm, heading rad."""
+
+    final_distance_mm: np.ndarray
+    steps: np.ndarray
+    reached: np.ndarray
+    max_steps: int = MAX_STEPS
+    trajectories: list | None = field(default=None, repr=False)
+
+    @property
+    def fitness(self) -> np.ndarray:
+        return fitness(self.final_distance_mm, self.steps, self.reached, self.max_steps)
+
+    def __len__(self) -> int:
+        return len(self.steps)
+
+    @staticmethod
+    def concatenate(parts) -> "Outcomes":
+        parts = list(parts)
+        trajs = None
+        if all(p.trajectories is not None for p in parts):
+            trajs = [t for p in parts for t in p.trajectories]
+        return Outcomes(np.concatenate([p.final_distance_mm for p in parts]),
+                        np.concatenate([p.steps for p in parts]),
+                        np.concatenate([p.reached for p in parts]), parts[0].max_steps, trajs)
+
+
+class BatchSimulator:
+    """Evaluate controllers in a world, B jobs at a time, on `threads` cores."""
+
+    def __init__(self, world: World | None = None, threads: int | None = None,
+                 max_steps: int = MAX_STEPS, goal_radius_mm: float = GOAL_RADIUS_MM,
+                 noise: bool = True, occlusion: bool = False):
+        self.world = world if world is not None else World()
+        self.threads = int(threads or os.cpu_count() or 1)
+        self.max_steps = int(max_steps)
+        self.goal_radius_mm = float(goal_radius_mm)
+        self.noise = bool(noise)
+        self.occlusion = bool(occlusion)
+        self._rollout = mj_rollout.Rollout(nthread=self.threads if self.threads > 1 else 0)
+        self._datas = [mujoco.MjData(self.world.model) for _ in range(max(self.threads, 1))]
+        self._models = []  # one entry per batch row, as rollout's fast path wants
+
+    def _model_list(self, n: int) -> list:
+        if len(self._models) < n:
+            self._models = [self.world.model] * n
+        return self._models
+
+    def close(self):
+        self._rollout.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def check_jobs(self, genomes: np.ndarray, jobs: Jobs) -> None:
+        """Refuse genome indices out of range and starts that overlap obstacles."""
+        if len(jobs) and (jobs.genome.min() < 0 or jobs.genome.max() >= len(genomes)):
+            raise KhepmjError(f"job genome index out of range 0..{len(genomes) - 1}")
+        free = self.world.is_free(jobs.x_mm, jobs.y_mm)
+        if not free.all():
+            i = int(np.argmin(free))
+            self.world.check_start(jobs.x_mm[i], jobs.y_mm[i])
+
+    def evaluate(self, genomes, jobs: Jobs, trajectory: bool = False) -> Outcomes:
+        genomes = controller.check_genomes(genomes)
+        self.check_jobs(genomes, jobs)
+        n = len(jobs)
+        out = Outcomes(np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=bool),
+                       self.max_steps, [None] * n if trajectory else None)
+        if n == 0:
+            return out
+        w_in, w_out = controller.split(genomes)
+        self._model_list(n)
+        batch = _Batch(self, w_in[jobs.genome], w_out[jobs.genome], jobs)
+        paths = np.zeros((n, self.max_steps + 1, 3)) if trajectory else None
+        if trajectory:
+            paths[:, 0] = batch.pose_array()
+        step = 0
+        while True:
+            done = batch.finished(step, self.goal_radius_mm, self.max_steps)
+            if done.any():
+                batch.record(done, out, step, paths)
+                if not batch.compact(~done):
+                    break
+            batch.advance(step)
+            step += 1
+            if trajectory:
+                paths[batch.index, step] = batch.pose_array()
+        return out
+
+
+class _Batch:
+    """The robots still running, in lockstep; arrays are compacted as robots finish."""
+
+    def __init__(self, sim: BatchSimulator, w_in, w_out, jobs: Jobs):
+        self.sim = sim
+        self.world = sim.world
+        self.index = np.arange(len(jobs))
+        self.w_in, self.w_out = w_in, w_out
+        self.keys = noise.job_keys(jobs.noise_seed)
+        self.state = self.world.initial_states(jobs.x_mm, jobs.y_mm, jobs.heading)
+        self.ranges = _initial_ranges(self.world, self.state)
+        nstep = motion.SUBSTEPS
+        self._state_buf = np.empty((len(jobs), nstep, self.world.nstate))
+        self._sens_buf = np.empty((len(jobs), nstep, self.world.model.nsensordata))
+        self.pose()
+
+    def pose(self):
+        q = self.world.qpos_offset + self.world.base_qpos
+        s = self.state
+        self.x = s[:, q] * 1000.0
+        self.y = s[:, q + 1] * 1000.0
+        w, qx, qy, qz = s[:, q + 3], s[:, q + 4], s[:, q + 5], s[:, q + 6]
+        self.heading = np.arctan2(2.0 * (w * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
+
+    def pose_array(self):
+        return np.stack([self.x, self.y, self.heading], -1)
+
+    def distance(self):
+        goal = self.world.goal_mm
+        return np.hypot(self.x - goal[0], self.y - goal[1])
+
+    def finished(self, step, goal_radius, max_steps):
+        self.dist = self.distance()
+        return (self.dist < goal_radius) | (step >= max_steps)
+
+    def record(self, done, out: Outcomes, step, paths):
+        idx = self.index[done]
+        out.final_distance_mm[idx] = self.dist[done]
+        out.steps[idx] = step
+        out.reached[idx] = self.dist[done] < self.sim.goal_radius_mm
+        if paths is not None:
+            for i in idx:
+                out.trajectories[i] = paths[i, :step + 1].copy()
+
+    def compact(self, keep) -> bool:
+        if not keep.any():
+            return False
+        for name in ("index", "w_in", "w_out", "keys", "state", "ranges", "x", "y", "heading"):
+            setattr(self, name, getattr(self, name)[keep])
+        return True
+
+    def advance(self, step):
+        sim = self.sim
+        a = len(self.index)
+        steps = np.full(a, step, dtype=np.int64)
+        ir, light, motor_u = sensors.read(self.ranges, self.x, self.y, self.heading, self.world,
+                                          self.keys, steps, sim.occlusion, sim.noise)
+        out = controller.outputs(self.w_in, self.w_out, controller.inputs(ir, light))
+        ctrl = controller.wheel_speeds(controller.actions(out), motor_u)
+        ctrl = np.repeat(ctrl[:, None, :], motion.SUBSTEPS, axis=1)
+        state_buf, sens_buf = self._state_buf[:a], self._sens_buf[:a]
+        sim._rollout.rollout(sim._models[:a], sim._datas, self.state, ctrl,
+                             nstep=motion.SUBSTEPS, skip_checks=True,
+                             state=state_buf, sensordata=sens_buf)
+        self.state = state_buf[:, -1].copy()
+        self.ranges = sens_buf[:, -1, self.world.rangefinder_adr]
+        self.pose()
+
+
+def _initial_ranges(world: World, states: np.ndarray) -> np.ndarray:
+    """Rangefinder distances (m) at the start states, before the first control step."""
+    data = mujoco.MjData(world.model)
+    out = np.empty((len(states), len(world.rangefinder_adr)))
+    for i, s in enumerate(states):
+        mujoco.mj_setState(world.model, data, s, world.state_spec)
+        mujoco.mj_forward(world.model, data)
+        out[i] = data.sensordata[world.rangefinder_adr]
+    return out

@@ -1,0 +1,318 @@
+"""The world: the Khepera attached to an arena, compiled, with its lamps and free space.
+
+Robot and arena are composed in code with dm_control.mjcf (the arena file stays a
+plain layout a user can edit). Units here: MuJoCo's metres inside the model,
+millimetres at every method of World.
+"""
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from dm_control import mjcf
+
+from khepmj import motion
+from khepmj.errors import KhepmjError
+from khepmj.geometry import Footprints
+
+ROOT = Path(__file__).resolve().parent.parent
+ROBOT_XML = ROOT / "models" / "khepera.xml"
+ARENA_DIR = ROOT / "arena"
+DEFAULT_ARENA = ARENA_DIR / "paper.xml"
+
+ROBOT_PREFIX = "khepera/"
+ROBOT_RADIUS_MM = 27.5
+# A start must leave the whole footprint (wheels poke out to 31.5 mm) clear of obstacles.
+START_CLEARANCE_MM = 35.0
+GRID_MM = 5.0
+ARENA_MEMORY = "256K"  # mjData arena: contacts and constraints of one small robot
+N_SENSORS = 8
+
+
+def resolve_arena(arena) -> Path:
+    """An arena given as a path, or as a name of a file in arena/ ('paper', 'empty.xml')."""
+    if arena is None:
+        return DEFAULT_ARENA
+    path = Path(arena)
+    if not path.exists() and not path.is_absolute():
+        for candidate in (ARENA_DIR / path, ARENA_DIR / f"{path}.xml"):
+            if candidate.exists():
+                return candidate
+    if not path.exists():
+        names = ", ".join(sorted(p.stem for p in ARENA_DIR.glob("*.xml")))
+        raise KhepmjError(f"arena file {arena} not found (give a path or one of: {names})")
+    return path
+
+
+class World:
+    """A compiled robot-in-arena model and the arena's plan-view geometry."""
+
+    def __init__(self, arena=None):
+        self.arena_path = resolve_arena(arena)
+        self.mjcf_root = _compose(self.arena_path)
+        try:
+            self.model = mujoco.MjModel.from_xml_string(
+                self.mjcf_root.to_xml_string(), self.mjcf_root.get_assets()
+            )
+        except ValueError as exc:
+            raise KhepmjError(f"arena file {self.arena_path}: does not compile: {_first_line(exc)}")
+        self.model.opt.timestep = motion.TIMESTEP_S
+        self.model.opt.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+        self._read_robot()
+        self._read_lamps()
+        self.footprints = _footprints(self.model, self._robot_bodies, self.arena_path)
+        self._grid_origin, self._inside = _enclosed_cells(self.footprints, self.arena_path)
+        self._check_free_space()
+
+    # --- robot -------------------------------------------------------------------
+    def _read_robot(self):
+        m = self.model
+        frame = int(m.body_parentid[m.body(ROBOT_PREFIX + "chassis").id])  # holds the free joint
+        self._robot_bodies = {b for b in range(m.nbody) if _root_is(m, b, frame)}
+        base = int(m.body_jntadr[frame])
+        if base < 0 or m.jnt_type[base] != mujoco.mjtJoint.mjJNT_FREE:
+            raise KhepmjError(f"arena file {self.arena_path}: the robot must stand free on the floor, "
+                              "not inside a body of the arena")
+        self.base_qpos = int(m.jnt_qposadr[base])
+        self.base_dof = int(m.jnt_dofadr[base])
+        self.state_spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+        self.nstate = mujoco.mj_stateSize(m, self.state_spec)
+        sites = [m.site(f"{ROBOT_PREFIX}ir{i}") for i in range(N_SENSORS)]
+        self.sensor_pos_mm = np.array([s.pos[:2] * 1000.0 for s in sites])
+        zaxes = []
+        for s in sites:
+            mat = np.zeros(9)
+            mujoco.mju_quat2Mat(mat, s.quat)
+            zaxes.append(mat.reshape(3, 3)[:, 2])
+        self.sensor_angle = np.array([np.arctan2(z[1], z[0]) for z in zaxes])
+        self.rangefinder_adr = np.array(
+            [m.sensor_adr[m.sensor(f"{ROBOT_PREFIX}ir{i}").id] for i in range(N_SENSORS)]
+        )
+
+    def _read_lamps(self):
+        m = self.model
+        names = [m.site(i).name for i in range(m.nsite)]
+        lamps = [i for i, n in enumerate(names) if n.startswith("lamp")]
+        if "lamp" not in names:
+            raise KhepmjError(
+                f"arena file {self.arena_path}: no site named 'lamp' (the goal light); "
+                "add e.g. <site name=\"lamp\" pos=\"0.85 0.85 0.03\"/> (see arena/README.md)"
+            )
+        lamps.sort(key=lambda i: names[i] != "lamp")  # the goal first
+        self.lamp_names = tuple(names[i] for i in lamps)
+        self.lamps_mm = np.array([m.site_pos[i][:2] * 1000.0 for i in lamps])
+        self.goal_mm = self.lamps_mm[0]
+
+    # --- free space --------------------------------------------------------------
+    def clearance_mm(self, x_mm, y_mm) -> np.ndarray:
+        """Distance from each point to the nearest obstacle or wall (mm), 0 inside one."""
+        return self.footprints.distance(np.stack(np.broadcast_arrays(x_mm, y_mm), -1))
+
+    def inside(self, x_mm, y_mm) -> np.ndarray:
+        """Whether points lie within the space the walls enclose."""
+        x, y = np.broadcast_arrays(np.asarray(x_mm, float), np.asarray(y_mm, float))
+        ix = np.floor((x - self._grid_origin[0]) / GRID_MM).astype(int)
+        iy = np.floor((y - self._grid_origin[1]) / GRID_MM).astype(int)
+        ny, nx = self._inside.shape
+        ok = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+        out = np.zeros(x.shape, dtype=bool)
+        out[ok] = self._inside[iy[ok], ix[ok]]
+        return out
+
+    def is_free(self, x_mm, y_mm) -> np.ndarray:
+        """Whether the robot can be placed with its centre at these points."""
+        return self.inside(x_mm, y_mm) & (self.clearance_mm(x_mm, y_mm) >= START_CLEARANCE_MM)
+
+    def check_start(self, x_mm: float, y_mm: float, what: str = "start point") -> None:
+        """Refuse a start point that overlaps an obstacle or a wall, naming it."""
+        if not np.isfinite([x_mm, y_mm]).all():
+            raise KhepmjError(f"{what} ({x_mm}, {y_mm}) mm is not a finite position")
+        if not bool(self.inside(x_mm, y_mm)):
+            raise KhepmjError(
+                f"{what} ({x_mm:g}, {y_mm:g}) mm lies outside the walls of {self.arena_path.name}"
+            )
+        gap = float(self.clearance_mm(x_mm, y_mm))
+        if gap < START_CLEARANCE_MM:
+            near = self.footprints.nearest([x_mm, y_mm])
+            raise KhepmjError(
+                f"{what} ({x_mm:g}, {y_mm:g}) mm overlaps '{near}' in {self.arena_path.name}: "
+                f"the robot's centre needs {START_CLEARANCE_MM:g} mm of clearance (has {gap:.1f})"
+            )
+
+    def free_cells(self) -> np.ndarray:
+        """Centres (n, 2) in mm of the grid cells where a robot can start."""
+        iy, ix = np.nonzero(self._inside)
+        pts = self._grid_origin + (np.stack([ix, iy], -1) + 0.5) * GRID_MM
+        return pts[self.is_free(pts[:, 0], pts[:, 1])]
+
+    def nearest_free(self, x_mm: float, y_mm: float) -> np.ndarray:
+        """The free grid cell centre nearest to a point (ties broken by cell order)."""
+        cells = self._free_cells_cached()
+        d = np.hypot(cells[:, 0] - x_mm, cells[:, 1] - y_mm)
+        return cells[int(np.argmin(d))]
+
+    def _free_cells_cached(self) -> np.ndarray:
+        if not hasattr(self, "_free_cells"):
+            self._free_cells = self.free_cells()
+        return self._free_cells
+
+    def sample_free(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """n free positions (mm), uniform over free space (rejection sampling)."""
+        lo = self._grid_origin
+        hi = lo + np.array(self._inside.shape[::-1]) * GRID_MM
+        out = np.zeros((0, 2))
+        while len(out) < n:
+            pts = rng.uniform(lo, hi, size=(max(4 * n, 16), 2))
+            out = np.concatenate([out, pts[self.is_free(pts[:, 0], pts[:, 1])]])
+        return out[:n]
+
+    def _check_free_space(self):
+        cells = self._free_cells_cached()
+        if len(cells) == 0:
+            raise KhepmjError(
+                f"arena file {self.arena_path}: no free space for a {2 * ROBOT_RADIUS_MM:g} mm robot "
+                "inside the walls"
+            )
+        if not bool(self.inside(*self.goal_mm)):
+            raise KhepmjError(f"arena file {self.arena_path}: the lamp lies outside the walls")
+
+    # --- states ------------------------------------------------------------------
+    def initial_states(self, x_mm, y_mm, heading) -> np.ndarray:
+        """Full-physics states (B, nstate), the robot at rest on the floor at these poses."""
+        data = mujoco.MjData(self.model)
+        mujoco.mj_resetData(self.model, data)
+        x, y, h = np.broadcast_arrays(*(np.asarray(v, float) for v in (x_mm, y_mm, heading)))
+        states = np.empty((x.size, self.nstate))
+        q = self.base_qpos
+        for i, (xi, yi, hi) in enumerate(zip(x.ravel(), y.ravel(), h.ravel())):
+            data.qpos[q:q + 3] = (xi / 1000.0, yi / 1000.0, 0.0)
+            data.qpos[q + 3:q + 7] = (np.cos(hi / 2), 0.0, 0.0, np.sin(hi / 2))
+            mujoco.mj_getState(self.model, data, states[i], self.state_spec)
+        return states
+
+    @property
+    def qpos_offset(self) -> int:
+        """Index of qpos[0] in a full-physics state vector (after the time)."""
+        return 1
+
+    def __reduce__(self):
+        # a world travels (to a worker process) as its arena file and is recompiled there
+        return (World, (str(self.arena_path),))
+
+
+def _compose(arena_path: Path) -> mjcf.RootElement:
+    try:
+        arena = mjcf.from_path(str(arena_path))
+    except Exception as exc:  # lxml and dm_control raise several kinds
+        raise KhepmjError(f"arena file {arena_path}: not valid MJCF: {_first_line(exc)}")
+    robot = mjcf.from_path(str(ROBOT_XML))
+    frame = arena.worldbody.attach(robot)
+    frame.add("freejoint", name="base")
+    # a small arena: rollout resets each robot's mjData once per control step, and
+    # resetting the default 13 MB arena costs more than the physics step itself
+    arena.size.memory = ARENA_MEMORY
+    return arena
+
+
+def _first_line(exc: Exception) -> str:
+    text = str(exc).strip().splitlines()
+    return text[0] if text else type(exc).__name__
+
+
+def _root_is(m, body: int, root: int) -> bool:
+    while body not in (0, root):
+        body = int(m.body_parentid[body])
+    return body == root
+
+
+def _footprints(m, robot_bodies, arena_path) -> Footprints:
+    boxes, discs = [], []
+    for g in range(m.ngeom):
+        if int(m.geom_bodyid[g]) in robot_bodies or m.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE:
+            continue
+        if m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0:
+            continue  # purely visual
+        name = m.geom(g).name or f"geom {g}"
+        kind = int(m.geom_type[g])
+        pos = _geom_world_pos(m, g)
+        zaxis, yaw = _geom_world_axes(m, g)
+        if kind == mujoco.mjtGeom.mjGEOM_SPHERE:
+            discs.append((pos, m.geom_size[g][0], name))
+            continue
+        if kind not in (mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_CYLINDER):
+            raise KhepmjError(
+                f"arena file {arena_path}: obstacle '{name}' is a {mujoco.mjtGeom(kind).name.removeprefix('mjGEOM_').lower()}; "
+                "obstacles must be boxes, cylinders or spheres"
+            )
+        if abs(zaxis[2]) < 0.999:
+            raise KhepmjError(
+                f"arena file {arena_path}: obstacle '{name}' is tilted; boxes and cylinders must stand upright"
+            )
+        if kind == mujoco.mjtGeom.mjGEOM_BOX:
+            boxes.append((pos, m.geom_size[g][:2], yaw, name))
+        else:
+            discs.append((pos, m.geom_size[g][0], name))
+    mm = 1000.0
+    return Footprints(
+        box_centre=np.array([b[0] for b in boxes]).reshape(-1, 2) * mm,
+        box_half=np.array([b[1] for b in boxes]).reshape(-1, 2) * mm,
+        box_yaw=np.array([b[2] for b in boxes], dtype=float),
+        box_names=tuple(b[3] for b in boxes),
+        disc_centre=np.array([d[0] for d in discs]).reshape(-1, 2) * mm,
+        disc_radius=np.array([d[1] for d in discs], dtype=float) * mm,
+        disc_names=tuple(d[2] for d in discs),
+    )
+
+
+def _geom_world_pos(m, g) -> np.ndarray:
+    data = mujoco.MjData(m)
+    mujoco.mj_kinematics(m, data)
+    return data.geom_xpos[g][:2].copy()
+
+
+def _geom_world_axes(m, g):
+    data = mujoco.MjData(m)
+    mujoco.mj_kinematics(m, data)
+    mat = data.geom_xmat[g].reshape(3, 3)
+    return mat[:, 2], float(np.arctan2(mat[1, 0], mat[0, 0]))
+
+
+def _enclosed_cells(fp: Footprints, arena_path):
+    """Grid cells the walls enclose: those not reachable from outside the arena."""
+    extent = [np.inf, np.inf, -np.inf, -np.inf]
+    for c, h in zip(fp.box_centre, fp.box_half):
+        r = np.hypot(*h)
+        extent = [min(extent[0], c[0] - r), min(extent[1], c[1] - r),
+                  max(extent[2], c[0] + r), max(extent[3], c[1] + r)]
+    for c, r in zip(fp.disc_centre, fp.disc_radius):
+        extent = [min(extent[0], c[0] - r), min(extent[1], c[1] - r),
+                  max(extent[2], c[0] + r), max(extent[3], c[1] + r)]
+    if not np.isfinite(extent).all():
+        raise KhepmjError(f"arena file {arena_path}: has no walls (see arena/README.md)")
+    origin = np.array(extent[:2]) - 4 * GRID_MM
+    shape = (int(np.ceil((extent[3] - origin[1]) / GRID_MM)) + 4,
+             int(np.ceil((extent[2] - origin[0]) / GRID_MM)) + 4)
+    blocked = fp.occupancy(GRID_MM, origin, shape)
+    outside = _flood(~blocked, (0, 0))
+    inside = ~blocked & ~outside
+    if not inside.any():
+        raise KhepmjError(
+            f"arena file {arena_path}: the walls do not enclose the robot "
+            "(the four walls must close the arena without gaps; see arena/README.md)"
+        )
+    return origin, inside
+
+
+def _flood(passable: np.ndarray, seed) -> np.ndarray:
+    reached = np.zeros_like(passable)
+    reached[seed] = passable[seed]
+    while True:
+        grown = reached.copy()
+        grown[1:] |= reached[:-1]
+        grown[:-1] |= reached[1:]
+        grown[:, 1:] |= reached[:, :-1]
+        grown[:, :-1] |= reached[:, 1:]
+        grown &= passable
+        if (grown == reached).all():
+            return reached
+        reached = grown
