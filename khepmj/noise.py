@@ -37,3 +37,8 @@ def uniform(keys: np.ndarray, step: np.ndarray) -> np.ndarray:
     counter = counter + np.arange(N_CHANNELS, dtype=np.uint64)[None, :]
     z = _mix(keys[:, None] + (counter + np.uint64(1)) * _GOLDEN)
     return (z >> np.uint64(11)).astype(np.float64) * (1.0 / 9007199254740992.0)
+
+
+def derive_seed(*keys: int) -> int:
+    """A 63-bit seed from integer keys (run seed, generation, role, index...), order-sensitive."""
+    return int(np.random.SeedSequence([int(k) for k in keys]).generate_state(1, np.uint64)[0] >> np.uint64(1))

@@ -132,7 +132,7 @@ class BatchSimulator:
             return out
         w_in, w_out = controller.split(genomes)
         self._model_list(n)
-        batch = _Batch(self, w_in[jobs.genome], w_out[jobs.genome], jobs)
+        batch = LockstepBatch(self, w_in[jobs.genome], w_out[jobs.genome], jobs)
         paths = np.zeros((n, self.max_steps + 1, 3)) if trajectory else None
         if trajectory:
             paths[:, 0] = batch.pose_array()
@@ -150,8 +150,12 @@ class BatchSimulator:
         return out
 
 
-class _Batch:
-    """The robots still running, in lockstep; arrays are compacted as robots finish."""
+class LockstepBatch:
+    """The robots still running, in lockstep; arrays are compacted as robots finish.
+
+    `readings` and `apply` are the two halves of a control step, for callers (such as
+    khepmj.env) that choose the wheel speeds themselves; `advance` runs the MLP between.
+    """
 
     def __init__(self, sim: BatchSimulator, w_in, w_out, jobs: Jobs):
         self.sim = sim
@@ -201,15 +205,22 @@ class _Batch:
             setattr(self, name, getattr(self, name)[keep])
         return True
 
+    def readings(self, step):
+        """IR counts (A, 8), light readings (A, 8), motor-noise uniforms (A, 2) or None."""
+        steps = np.full(len(self.index), step, dtype=np.int64)
+        return sensors.read(self.ranges, self.x, self.y, self.heading, self.world,
+                            self.keys, steps, self.sim.occlusion, self.sim.noise)
+
     def advance(self, step):
+        ir, light, motor_u = self.readings(step)
+        out = controller.outputs(self.w_in, self.w_out, controller.inputs(ir, light))
+        self.apply(controller.wheel_speeds(controller.actions(out), motor_u))
+
+    def apply(self, wheel_speeds):
+        """One control step of physics with these wheel speed targets (A, 2) in rad/s."""
         sim = self.sim
         a = len(self.index)
-        steps = np.full(a, step, dtype=np.int64)
-        ir, light, motor_u = sensors.read(self.ranges, self.x, self.y, self.heading, self.world,
-                                          self.keys, steps, sim.occlusion, sim.noise)
-        out = controller.outputs(self.w_in, self.w_out, controller.inputs(ir, light))
-        ctrl = controller.wheel_speeds(controller.actions(out), motor_u)
-        ctrl = np.repeat(ctrl[:, None, :], motion.SUBSTEPS, axis=1)
+        ctrl = np.repeat(np.asarray(wheel_speeds, float)[:, None, :], motion.SUBSTEPS, axis=1)
         state_buf, sens_buf = self._state_buf[:a], self._sens_buf[:a]
         sim._rollout.rollout(sim._models[:a], sim._datas, self.state, ctrl,
                              nstep=motion.SUBSTEPS, skip_checks=True,
