@@ -57,3 +57,8 @@ def success_rate(genome, world: World | None = None, trials: int = 10, seed: int
         "points": test_points(world).tolist(),
         "trials": int(trials),
     }
+
+
+# "test" here is the paper's word, not pytest's: keep pytest from collecting these
+test_points.__test__ = False
+test_jobs.__test__ = False

@@ -74,5 +74,6 @@ def read(state_ir_m, x_mm, y_mm, heading, world, keys, step, occlusion=False, no
     visible = None
     if occlusion:
         visible = ~world.footprints.segment_blocked(xy[:, :, None, :], world.lamps_mm[None, None])
-    light = light_readings(xy, direction, world.lamps_mm, None if u is None else u[:, noise.LIGHT_CHANNELS], visible)
+    light_u = None if u is None else u[:, noise.LIGHT_CHANNELS]
+    light = light_readings(xy, direction, world.lamps_mm, light_u, visible)
     return ir, light, None if u is None else u[:, noise.MOTOR_CHANNELS]

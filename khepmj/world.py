@@ -55,7 +55,7 @@ class World:
                 self.mjcf_root.to_xml_string(), self.mjcf_root.get_assets()
             )
         except ValueError as exc:
-            raise KhepmjError(f"arena file {self.arena_path}: does not compile: {_first_line(exc)}")
+            raise KhepmjError(f"arena file {self.arena_path}: does not compile: {_first_line(exc)}") from None
         self.model.opt.timestep = motion.TIMESTEP_S
         self.model.opt.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
         self._read_robot()
@@ -204,7 +204,7 @@ def _compose(arena_path: Path) -> mjcf.RootElement:
     try:
         arena = mjcf.from_path(str(arena_path))
     except Exception as exc:  # lxml and dm_control raise several kinds
-        raise KhepmjError(f"arena file {arena_path}: not valid MJCF: {_first_line(exc)}")
+        raise KhepmjError(f"arena file {arena_path}: not valid MJCF: {_first_line(exc)}") from None
     robot = mjcf.from_path(str(ROBOT_XML))
     frame = arena.worldbody.attach(robot)
     frame.add("freejoint", name="base")
@@ -240,13 +240,13 @@ def _footprints(m, robot_bodies, arena_path) -> Footprints:
             discs.append((pos, m.geom_size[g][0], name))
             continue
         if kind not in (mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_CYLINDER):
-            raise KhepmjError(
-                f"arena file {arena_path}: obstacle '{name}' is a {mujoco.mjtGeom(kind).name.removeprefix('mjGEOM_').lower()}; "
-                "obstacles must be boxes, cylinders or spheres"
-            )
+            shape = mujoco.mjtGeom(kind).name.removeprefix("mjGEOM_").lower()
+            raise KhepmjError(f"arena file {arena_path}: obstacle '{name}' is a {shape}; "
+                              "obstacles must be boxes, cylinders or spheres")
         if abs(zaxis[2]) < 0.999:
             raise KhepmjError(
-                f"arena file {arena_path}: obstacle '{name}' is tilted; boxes and cylinders must stand upright"
+                f"arena file {arena_path}: obstacle '{name}' is tilted; "
+                "boxes and cylinders must stand upright"
             )
         if kind == mujoco.mjtGeom.mjGEOM_BOX:
             boxes.append((pos, m.geom_size[g][:2], yaw, name))
@@ -294,8 +294,8 @@ def _enclosed_cells(fp: Footprints, arena_path):
              int(np.ceil((extent[2] - origin[0]) / GRID_MM)) + 4)
     blocked = fp.occupancy(GRID_MM, origin, shape)
     outside = _flood(~blocked, (0, 0))
-    inside = ~blocked & ~outside
-    if not inside.any():
+    inside = ~outside  # obstacle interiors count as inside; is_free excludes them by clearance
+    if not (inside & ~blocked).any():
         raise KhepmjError(
             f"arena file {arena_path}: the walls do not enclose the robot "
             "(the four walls must close the arena without gaps; see arena/README.md)"

@@ -1,0 +1,23 @@
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from khepmj.world import World  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def paper_world():
+    return World("paper")
+
+
+@pytest.fixture(scope="session")
+def empty_world():
+    return World("empty")
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(12345)

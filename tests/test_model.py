@@ -1,0 +1,85 @@
+"""The robot model compiles alone and in the world, with every part named."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from khepmj.errors import KhepmjError
+from khepmj.world import ROBOT_XML, World
+
+
+def test_robot_compiles_alone_with_named_parts():
+    m = mujoco.MjModel.from_xml_path(str(ROBOT_XML))
+    names = {m.body(i).name for i in range(m.nbody)} | {m.geom(i).name for i in range(m.ngeom)}
+    for part in ["chassis", "wheel_left", "wheel_right", "caster_front", "caster_back"]:
+        assert part in names
+    assert [m.joint(i).name for i in range(m.njnt)] == ["wheel_left", "wheel_right"]
+    assert all(m.joint(i).type == mujoco.mjtJoint.mjJNT_HINGE for i in range(m.njnt))
+    assert [m.actuator(i).name for i in range(m.nu)] == ["motor_left", "motor_right"]
+    assert [m.sensor(i).name for i in range(m.nsensor)] == [f"ir{i}" for i in range(8)]
+    assert all(m.sensor(i).type == mujoco.mjtSensor.mjSENS_RANGEFINDER for i in range(8))
+    assert all(m.geom(i).name for i in range(m.ngeom)), "every geom is named"
+    mass = m.body_subtreemass[0]
+    assert 0.06 <= mass <= 0.08, mass
+
+
+def test_sensor_sites_at_khepera_poses(paper_world):
+    expected = np.array([[9.5, 23], [18, 17.5], [24.5, 5.5], [24.5, -5.5],
+                         [18, -17.5], [9.5, -23], [-23, -9.5], [-23, 9.5]])
+    np.testing.assert_allclose(paper_world.sensor_pos_mm, expected, atol=1e-6)
+    facing = np.rad2deg(paper_world.sensor_angle)
+    np.testing.assert_allclose(np.cos(np.deg2rad(facing - [90, 45, 0, 0, -45, -90, 180, 180])), 1, atol=1e-9)
+
+
+@pytest.mark.parametrize("arena", ["paper", "empty", "maze"])
+def test_arenas_load(arena):
+    w = World(arena)
+    assert w.lamp_names[0] == "lamp"
+    assert 0 < w.goal_mm[0] < 1000 and 0 < w.goal_mm[1] < 1000
+    assert len(w.free_cells()) > 10_000
+
+
+def test_paper_layout_blocks_some_straight_lines(paper_world):
+    from khepmj.protocol import test_points
+
+    pts = test_points(paper_world)[:, :2]
+    blocked = paper_world.footprints.segment_blocked(pts, paper_world.goal_mm[None])
+    far = np.hypot(*(pts - paper_world.goal_mm).T) > 250
+    assert blocked.sum() >= 10, "the lamp is behind an obstacle from some start points"
+    assert far.mean() > 0.7, "from most start points the lamp is beyond the light range"
+
+
+def _write(tmp_path, body):
+    p = tmp_path / "a.xml"
+    p.write_text(body)
+    return p
+
+
+WALLS = """
+    <geom name="floor" type="plane" pos="0.5 0.5 0" size="0.5 0.5 0.01"/>
+    <geom name="wall_south" type="box" pos="0.5 -0.01 0.03" size="0.52 0.01 0.03"/>
+    <geom name="wall_north" type="box" pos="0.5 1.01 0.03" size="0.52 0.01 0.03"/>
+    <geom name="wall_west" type="box" pos="-0.01 0.5 0.03" size="0.01 0.52 0.03"/>
+"""
+
+
+def test_bad_arenas_are_refused_clearly(tmp_path):
+    with pytest.raises(KhepmjError, match="not valid MJCF"):
+        World(_write(tmp_path, "<mujoco><worldbody><geom</mujoco>"))
+    no_lamp = f"<mujoco><worldbody>{WALLS}<geom name='wall_east' type='box' pos='1.01 0.5 0.03' " \
+              "size='0.01 0.52 0.03'/></worldbody></mujoco>"
+    with pytest.raises(KhepmjError, match="no site named 'lamp'"):
+        World(_write(tmp_path, no_lamp))
+    open_side = f"<mujoco><worldbody>{WALLS}<site name='lamp' pos='0.8 0.8 0.03'/></worldbody></mujoco>"
+    with pytest.raises(KhepmjError, match="do not enclose"):
+        World(_write(tmp_path, open_side))
+    with pytest.raises(KhepmjError, match="not found"):
+        World(tmp_path / "missing.xml")
+
+
+def test_start_inside_obstacle_refused(paper_world):
+    with pytest.raises(KhepmjError, match="overlaps 'obstacle_pillar'"):
+        paper_world.check_start(700, 250)
+    with pytest.raises(KhepmjError, match="outside the walls"):
+        paper_world.check_start(-100, 500)
+    paper_world.check_start(500, 500)

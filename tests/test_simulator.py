@@ -1,0 +1,57 @@
+"""A job's result depends only on the job and the world."""
+
+import numpy as np
+import pytest
+
+from khepmj.controller import GENOME_LENGTH
+from khepmj.errors import KhepmjError
+from khepmj.simulator import BatchSimulator, Jobs
+
+
+def _jobs(world, rng, n):
+    pts = world.sample_free(rng, n)
+    return Jobs.make(np.arange(n) % 50, pts[:, 0], pts[:, 1], rng.uniform(-np.pi, np.pi, n),
+                     rng.integers(0, 2**62, n))
+
+
+def test_same_job_alone_in_batch_and_threads(paper_world, rng):
+    genomes = rng.normal(0, 1, (50, GENOME_LENGTH))
+    jobs = _jobs(paper_world, rng, 500)
+    big2 = BatchSimulator(paper_world, threads=2, max_steps=150).evaluate(genomes, jobs, trajectory=True)
+    big1 = BatchSimulator(paper_world, threads=1, max_steps=150).evaluate(genomes, jobs)
+    np.testing.assert_array_equal(big2.final_distance_mm, big1.final_distance_mm)
+    np.testing.assert_array_equal(big2.steps, big1.steps)
+    alone = BatchSimulator(paper_world, threads=1, max_steps=150)
+    for i in (0, 137, 499):
+        one = alone.evaluate(genomes, jobs.take([i]), trajectory=True)
+        assert one.final_distance_mm[0] == big2.final_distance_mm[i]
+        assert one.steps[0] == big2.steps[i]
+        np.testing.assert_array_equal(one.trajectories[0], big2.trajectories[i])
+    assert len({float(d) for d in big2.final_distance_mm}) > 400, "different jobs differ"
+
+
+def test_noise_seed_changes_the_result(paper_world, rng):
+    genome = rng.normal(0, 1, (1, GENOME_LENGTH))
+    sim = BatchSimulator(paper_world, threads=1, max_steps=200)
+    a = sim.evaluate(genome, Jobs.make(0, 500, 500, 0.0, [1, 2]))
+    assert a.final_distance_mm[0] != a.final_distance_mm[1]
+
+
+def test_robot_stops_at_goal(empty_world):
+    sim = BatchSimulator(empty_world, threads=1, noise=False)
+    # start just west of the lamp facing it; a genome that always goes forward (large positive weights)
+    genome = np.ones((1, GENOME_LENGTH))
+    out = sim.evaluate(genome, Jobs.make(0, empty_world.goal_mm[0] - 150, empty_world.goal_mm[1], 0.0, 0),
+                       trajectory=True)
+    assert out.reached[0] and 25 <= out.steps[0] <= 30
+    assert out.final_distance_mm[0] < 50
+    assert len(out.trajectories[0]) == out.steps[0] + 1
+    assert out.fitness[0] > 84
+
+
+def test_bad_jobs_refused(paper_world):
+    sim = BatchSimulator(paper_world, threads=1, max_steps=10)
+    with pytest.raises(KhepmjError, match="323 weights"):
+        sim.evaluate(np.zeros((1, 100)), Jobs.make(0, 500, 500, 0, 0))
+    with pytest.raises(KhepmjError, match="overlaps"):
+        sim.evaluate(np.zeros((1, GENOME_LENGTH)), Jobs.make(0, 700, 250, 0, 0))
