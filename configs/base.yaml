@@ -1,0 +1,49 @@
+# The paper's values (section 5) and our choices where it is silent.
+# Methods 1-8 are this file plus a few switches (configs/methodN.yaml).
+seed: 0
+generations: 100
+arena: paper                 # arena/paper.xml; any arena file path works (arena/README.md)
+
+evaluation:
+  max_steps: 2000            # "the robot stops when the number of moves reaches 2,000"
+  goal_radius_mm: 50         # not in the paper: the 55 mm robot touches the lamp's 34 mm base
+  noise: true                # Khepera Simulator 2.0's sensor and motor noise
+  occlusion: false           # that simulator's light passes through obstacles
+
+robots:
+  population: 100
+  selection_rate: 0.2        # truncation selection
+  crossover_rate: 0.8        # two-point crossover
+  mutation_rate: 0.002       # weight-by-weight mutation
+  mutation_sigma: 1.0        # not in the paper: a mutated weight gets N(0, 1) added (the init scale)
+  init_sigma: 1.0            # not in the paper: weights start N(0, 1), so sigmoids start unsaturated
+  elitism: true              # not in the paper: the selected 20 % survive unchanged, so the best is never lost
+
+patterns:
+  population: 20
+  selection_rate: 0.2
+  crossover_rate: 0.8
+  mutation_rate: 0.1         # not in the paper: per gene (x, y, heading); 0.002 would almost never fire on 3 genes
+  mutation_sigma_mm: 100     # a mutated x or y moves by N(0, 100 mm); a point that lands in an obstacle is repaired
+  mutation_sigma_heading: 0.5
+  elitism: true
+
+coevolution:
+  scheme: standard
+  top_k: 3                   # modified co-evolution: the top 3 of the other population evaluate
+  robot_repeats: 2           # "each environment pattern is used twice" for the robots
+  fixed_start: [500, 500, 0] # method 1: the centre, facing +x
+  sharing: false
+  sharing_radius_mm: 250     # R = 250
+  inter_generation: false
+  # not in the paper: the last 5 generations; long enough to outlast one bad set of
+  # patterns, short enough that an old lucky score does not keep a robot forever
+  inter_generation_window: 5
+  inter_generation_mode: mean
+
+run:
+  threads: null              # all cores
+  backend: local
+  ray_address: null
+  grid_png: true             # the 100-start success picture at the end of a run
+  grid_trials: 2

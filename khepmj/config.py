@@ -1,0 +1,256 @@
+"""YAML configs -> validated dataclasses: unknown keys, wrong types and bad ranges refused.
+
+A config file may name `base: other.yaml` (relative to itself); its keys override
+the base's. `--set a.b=value` overrides parse `value` as YAML.
+"""
+
+import dataclasses
+import difflib
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from khepmj.errors import KhepmjError
+
+CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
+METHODS = tuple(range(1, 9))
+
+
+def _rng(lo=None, hi=None, lo_open=False):
+    return {"lo": lo, "hi": hi, "lo_open": lo_open}
+
+
+@dataclass
+class Evaluation:
+    max_steps: int = field(default=2000, metadata=_rng(1))
+    goal_radius_mm: float = field(default=50.0, metadata=_rng(0, lo_open=True))
+    noise: bool = True
+    occlusion: bool = False
+
+
+@dataclass
+class Robots:
+    population: int = field(default=100, metadata=_rng(2))
+    selection_rate: float = field(default=0.2, metadata=_rng(0, 1, lo_open=True))
+    crossover_rate: float = field(default=0.8, metadata=_rng(0, 1))
+    mutation_rate: float = field(default=0.002, metadata=_rng(0, 1))
+    # what a mutation does to a weight (the paper is silent): add N(0, sigma)
+    mutation_sigma: float = field(default=1.0, metadata=_rng(0))
+    # how initial weights are drawn (silent too): N(0, init_sigma)
+    init_sigma: float = field(default=1.0, metadata=_rng(0, lo_open=True))
+    # whether the selected parents survive unchanged (silent too)
+    elitism: bool = True
+
+
+@dataclass
+class Patterns:
+    population: int = field(default=20, metadata=_rng(1))
+    selection_rate: float = field(default=0.2, metadata=_rng(0, 1, lo_open=True))
+    crossover_rate: float = field(default=0.8, metadata=_rng(0, 1))
+    # a pattern has 3 genes; 0.002 per gene would almost never mutate one
+    mutation_rate: float = field(default=0.1, metadata=_rng(0, 1))
+    mutation_sigma_mm: float = field(default=100.0, metadata=_rng(0))
+    mutation_sigma_heading: float = field(default=0.5, metadata=_rng(0))
+    elitism: bool = True
+
+
+@dataclass
+class Coevolution:
+    # ga_fixed (method 1), ga_random (2), standard (3-5), modified (6-8)
+    scheme: str = field(default="standard", metadata={"choices": ("ga_fixed", "ga_random", "standard",
+                                                                    "modified")})
+    top_k: int = field(default=3, metadata=_rng(1))
+    robot_repeats: int = field(default=2, metadata=_rng(1))
+    fixed_start: list = field(default_factory=lambda: [500.0, 500.0, 0.0])
+    sharing: bool = False
+    sharing_radius_mm: float = field(default=250.0, metadata=_rng(0, lo_open=True))
+    inter_generation: bool = False
+    inter_generation_window: int = field(default=5, metadata=_rng(1))
+    inter_generation_mode: str = field(default="mean", metadata={"choices": ("mean", "sum")})
+
+
+@dataclass
+class Run:
+    threads: int | None = field(default=None, metadata=_rng(1))
+    backend: str = field(default="local", metadata={"choices": ("local", "ray")})
+    ray_address: str | None = None
+    grid_png: bool = True
+    grid_trials: int = field(default=2, metadata=_rng(1))
+
+
+@dataclass
+class Config:
+    method: int = field(default=5, metadata={"choices": METHODS})
+    seed: int = field(default=0, metadata=_rng(0))
+    generations: int = field(default=100, metadata=_rng(1))
+    arena: str = "paper"
+    evaluation: Evaluation = field(default_factory=Evaluation)
+    robots: Robots = field(default_factory=Robots)
+    patterns: Patterns = field(default_factory=Patterns)
+    coevolution: Coevolution = field(default_factory=Coevolution)
+    run: Run = field(default_factory=Run)
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+PRESETS = {
+    # a demonstration that finishes in about a minute on 2 cores
+    "quick": {"generations": 8, "robots.population": 30, "patterns.population": 8,
+              "evaluation.max_steps": 400, "run.grid_trials": 1},
+}
+
+
+def read_yaml(path: Path) -> dict:
+    try:
+        text = Path(path).read_text()
+    except FileNotFoundError:
+        raise KhepmjError(f"config file {path} not found") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" line {mark.line + 1}" if mark else ""
+        raise KhepmjError(f"config file {path}{where}: malformed YAML ({getattr(exc, 'problem', exc)})") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise KhepmjError(f"config file {path}: must be a mapping of keys to values")
+    return data
+
+
+def load_file(path: Path) -> tuple[dict, list]:
+    """The merged raw mapping of a file and its `base:` chain, and the files read."""
+    path = Path(path)
+    data = read_yaml(path)
+    files = [path]
+    base = data.pop("base", None)
+    if base is not None:
+        parent, parent_files = load_file((path.parent / base).resolve())
+        data = merge(parent, data)
+        files = parent_files + files
+    return data, files
+
+
+def merge(base: dict, over: dict) -> dict:
+    out = dict(base)
+    for k, v in over.items():
+        out[k] = merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
+def method_file(method: int) -> Path:
+    if method not in METHODS:
+        raise KhepmjError(f"unknown method {method} (accepted: 1 to 8, the paper's section 5)")
+    return CONFIG_DIR / f"method{method}.yaml"
+
+
+def apply_override(data: dict, assignment: str, where: str = "--set") -> dict:
+    """data with `a.b=value` applied (value parsed as YAML)."""
+    if "=" not in assignment:
+        raise KhepmjError(f"{where} {assignment!r}: expected KEY=VALUE, e.g. robots.population=50")
+    key, text = assignment.split("=", 1)
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        value = text
+    return set_key(data, key.strip(), value)
+
+
+def set_key(data: dict, dotted: str, value) -> dict:
+    parts = dotted.split(".")
+    nested = value
+    for part in reversed(parts):
+        nested = {part: nested}
+    return merge(data, nested)
+
+
+def build(data: dict, source: str) -> Config:
+    """A validated Config from a raw mapping; `source` names where it came from."""
+    return _build(Config, data, source, "")
+
+
+def _build(cls, data, source, prefix):
+    if not isinstance(data, dict):
+        raise KhepmjError(f"{source}: '{prefix.rstrip('.')}' must be a mapping")
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    kwargs = {}
+    for key, value in data.items():
+        if key not in fields:
+            near = difflib.get_close_matches(str(key), fields, n=1)
+            hint = f"; did you mean '{prefix}{near[0]}'?" if near else f" (accepted: {', '.join(fields)})"
+            raise KhepmjError(f"{source}: unknown key '{prefix}{key}'{hint}")
+        f = fields[key]
+        kwargs[key] = _value(f, value, source, prefix + key)
+    return cls(**kwargs)
+
+
+def _value(f, value, source, name):
+    kind = f.type if not isinstance(f.type, str) else eval(f.type)  # noqa: S307 (our own annotations)
+    if dataclasses.is_dataclass(kind):
+        return _build(kind, value, source, name + ".")
+    allowed = typing.get_args(kind) if isinstance(kind, types.UnionType) else (kind,)
+    if value is None and type(None) in allowed:
+        return None
+    base = [t for t in allowed if t is not type(None)][0]
+    ok = _is(value, base)
+    if not ok:
+        raise KhepmjError(f"{source}: '{name}' must be {_describe(base)}, got {value!r}")
+    if base is float:
+        value = float(value)
+    if base is list:
+        value = _start(value, source, name)
+    meta = f.metadata
+    if "choices" in meta and value not in meta["choices"]:
+        raise KhepmjError(f"{source}: '{name}' = {value!r} is not one of {', '.join(map(str, meta['choices']))}")
+    lo, hi = meta.get("lo"), meta.get("hi")
+    if lo is not None and (value < lo or (meta.get("lo_open") and value == lo)):
+        bound = f"> {lo}" if meta.get("lo_open") else f">= {lo}"
+        raise KhepmjError(f"{source}: '{name}' = {value!r} is out of range (must be {bound}"
+                          + (f" and <= {hi})" if hi is not None else ")"))
+    if hi is not None and value > hi:
+        raise KhepmjError(f"{source}: '{name}' = {value!r} is out of range (must be <= {hi})")
+    return value
+
+
+def _is(value, base) -> bool:
+    if base is bool:
+        return isinstance(value, bool)
+    if base is int:
+        return isinstance(value, int) and not isinstance(value, bool)
+    if base is float:
+        return isinstance(value, int | float) and not isinstance(value, bool)
+    return isinstance(value, base)
+
+
+def _describe(base) -> str:
+    return {bool: "true or false", int: "an integer", float: "a number", str: "a string",
+            list: "a list [x mm, y mm, heading rad]"}[base]
+
+
+def _start(value, source, name):
+    if len(value) != 3 or not all(_is(v, float) for v in value):
+        raise KhepmjError(f"{source}: '{name}' must be [x mm, y mm, heading rad], got {value!r}")
+    return [float(v) for v in value]
+
+
+def load(method: int | None = None, config_file: Path | None = None, overrides=(),
+         preset: str | None = None) -> tuple[Config, dict]:
+    """The Config for a method (configs/methodN.yaml) or a file, with a preset and overrides."""
+    path = Path(config_file) if config_file else method_file(method or 5)
+    data, files = load_file(path)
+    source = str(path)
+    if method is not None:
+        data = set_key(data, "method", method)
+    if preset is not None:
+        if preset not in PRESETS:
+            raise KhepmjError(f"unknown preset '{preset}' (accepted: {', '.join(PRESETS)})")
+        for key, value in PRESETS[preset].items():
+            data = set_key(data, key, value)
+    for assignment in overrides:
+        data = apply_override(data, assignment)
+        source = f"{path} with --set"
+    return build(data, source), data

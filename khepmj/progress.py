@@ -1,0 +1,23 @@
+"""The terminal progress bar: generation, evaluations per second, best fitness, time left."""
+
+import sys
+
+from tqdm import tqdm
+
+
+class Progress:
+    """Quiet when stderr is not a terminal (logs, CI, pipes)."""
+
+    def __init__(self, total: int, done: int = 0, enabled: bool = True):
+        self.bar = tqdm(total=total, initial=done, unit="gen", dynamic_ncols=True,
+                        disable=not (enabled and sys.stderr.isatty()))
+        self.best = float("-inf")
+
+    def update(self, row: dict) -> None:
+        self.best = max(self.best, row["best_fitness"])
+        rate = row["evaluations"] / max(row["wall_seconds"], 1e-9)
+        self.bar.set_postfix_str(f"gen {row['generation']} | {rate:,.0f} eval/s | best {self.best:.1f}")
+        self.bar.update(1)
+
+    def close(self) -> None:
+        self.bar.close()

@@ -1,0 +1,151 @@
+#!/usr/bin/env python3
+"""Run one of the paper's eight methods: python scripts/coevolve.py --method 5"""
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from khepmj.cli import run  # noqa: E402
+
+
+def parse(argv=None):
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--method", type=int, help="1-8, as in the paper's section 5 (default 5)")
+    p.add_argument("--config", type=Path, help="a config file instead of configs/methodN.yaml")
+    p.add_argument("--arena", help="arena file (default: the config's, arena/paper.xml)")
+    p.add_argument("--generations", type=int)
+    p.add_argument("--seed", type=int)
+    p.add_argument("--out", type=Path, help="run folder (default runs/method<N>-<timestamp>)")
+    p.add_argument("--threads", type=int, help="cores to use (default all)")
+    p.add_argument("--resume", type=Path, metavar="DIR", help="continue a run from its last generation")
+    p.add_argument("--preset", help="quick: 8 generations, 30 robots, 8 patterns, 400 steps")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override any config key, e.g. --set robots.population=50 (repeatable)")
+    p.add_argument("--backend", choices=["local", "ray"])
+    p.add_argument("--ray-address", help="auto or HOST:PORT of a running Ray cluster")
+    p.add_argument("--video", action="store_true", help="also write best.mp4 into the run folder")
+    p.add_argument("--no-progress", action="store_true")
+    return p.parse_args(argv)
+
+
+def resolve(args):
+    from khepmj import config
+    from khepmj.errors import KhepmjError
+    from khepmj.world import resolve_arena
+
+    sets = list(args.set)
+    for key, value in (("arena", args.arena), ("generations", args.generations), ("seed", args.seed),
+                       ("run.threads", args.threads), ("run.backend", args.backend),
+                       ("run.ray_address", args.ray_address)):
+        if value is not None:
+            sets.append(f"{key}={value}")
+    if args.resume is None:
+        cfg, _ = config.load(args.method, args.config, sets, args.preset)
+        cfg.arena = str(resolve_arena(cfg.arena).resolve())
+        return cfg, None
+    from khepmj.runs import RunDir
+
+    rundir = RunDir.open(args.resume)
+    stored = rundir.config()
+    cfg = config.build(stored, str(rundir.path / "config.yaml"))
+    if args.method is not None or args.config is not None or args.preset is not None or sets:
+        given, _ = config.load(args.method or cfg.method, args.config, sets, args.preset)
+        if args.arena is not None:
+            given.arena = str(resolve_arena(given.arena).resolve())
+        else:
+            given.arena = cfg.arena
+        a, b = _flat(cfg.to_dict()), _flat(given.to_dict())
+        differ = [k for k in a if a[k] != b.get(k) and not k.startswith("run.") and k != "generations"]
+        if differ:
+            k = differ[0]
+            raise KhepmjError(f"--resume {rundir.path}: the config differs from the run's at '{k}' "
+                              f"(run: {a[k]!r}, given: {b[k]!r}); resume with the run's own config")
+        cfg.generations, cfg.run = given.generations, given.run
+    return cfg, rundir
+
+
+def _flat(d, prefix=""):
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(_flat(v, f"{prefix}{k}."))
+        else:
+            out[prefix + k] = v
+    return out
+
+
+def main(argv=None):
+    args = parse(argv)
+    cfg, rundir = resolve(args)
+
+    from khepmj import plots
+    from khepmj.backends import SimulatorSettings, make_backend
+    from khepmj.coevolution import Evolution, initial_state
+    from khepmj.progress import Progress
+    from khepmj.runs import RunDir, default_dir
+    from khepmj.world import World
+
+    world = World(cfg.arena)
+    if rundir is None:
+        rundir = RunDir.create(args.out or default_dir(cfg.method), cfg.to_dict())
+        state = initial_state(cfg, world)
+    else:
+        state = rundir.load_checkpoint() or initial_state(cfg, world)
+        rundir.truncate(state.generation)
+    ev = cfg.evaluation
+    settings = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise, ev.occlusion)
+    backend = make_backend(cfg.run.backend, settings, cfg.run.threads, cfg.run.ray_address, world)
+    evolution = Evolution(cfg, world, backend.evaluate)
+    progress = Progress(cfg.generations, state.generation, enabled=not args.no_progress)
+    print(f"method {cfg.method} ({cfg.coevolution.scheme}), {cfg.robots.population} robots, "
+          f"{cfg.patterns.population} patterns, {cfg.generations} generations -> {rundir.path}",
+          file=sys.stderr)
+    t0 = time.perf_counter()
+    try:
+        while state.generation < cfg.generations:
+            state, gen = evolution.step(state)
+            rundir.save(state, gen)
+            progress.update(gen.row)
+    finally:
+        progress.close()
+        backend.close()
+    finish(cfg, world, rundir, state, args.video, plots)
+    print(f"done: best fitness {state.best_fitness:.2f} after {state.generation} generations "
+          f"({time.perf_counter() - t0:.1f} s); results in {rundir.path}", file=sys.stderr)
+    return 0
+
+
+def finish(cfg, world, rundir, state, video, plots):
+    import numpy as np
+
+    log = rundir.log()
+    title = f"method {cfg.method}"
+    plots.evolution_curve(log, rundir.path / "evolution.png", title)
+    last = [r for r in rundir.patterns() if int(r["generation"]) == int(log[-1]["generation"])]
+    pats = np.array([[float(r["x_mm"]), float(r["y_mm"]), float(r["heading"])] for r in last])
+    plots.patterns_figure(world, pats, rundir.path / "patterns.png", f"{title}: final evaluation patterns")
+    if cfg.run.grid_png or video:
+        try:
+            from khepmj import render
+        except ImportError:
+            return
+        from khepmj.backends import SimulatorSettings
+
+        ev = cfg.evaluation
+        sim = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise,
+                                ev.occlusion).build(cfg.run.threads, world)
+        if cfg.run.grid_png:
+            res = render.write_grid_png(state.best, world, rundir.path / "grid.png",
+                                        trials=cfg.run.grid_trials, seed=cfg.seed, simulator=sim)
+            print(f"success rate of the best controller: {res['success_rate']:.2f} "
+                  f"({cfg.run.grid_trials} trials; scripts/evaluate.py for the paper's 10)", file=sys.stderr)
+        if video:
+            render.write_video(state.best, world, rundir.path / "best.mp4", max_steps=ev.max_steps,
+                               seed=cfg.seed, simulator=sim)
+
+
+if __name__ == "__main__":
+    run(main)
