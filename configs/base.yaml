@@ -23,8 +23,8 @@ patterns:
   population: 20
   selection_rate: 0.2
   crossover_rate: 0.8
-  mutation_rate: 0.1         # not in the paper: per gene (x, y, heading); 0.002 would almost never fire on 3 genes
-  mutation_sigma_mm: 100     # a mutated x or y moves by N(0, 100 mm); a point that lands in an obstacle is repaired
+  mutation_rate: 0.5         # not in the paper: per gene (x, y, heading); a pattern has 3 genes, so only a high rate explores
+  mutation_sigma_mm: 150     # a mutated x or y moves by N(0, 150 mm); a point that lands in an obstacle is repaired
   mutation_sigma_heading: 0.5
   elitism: true
 

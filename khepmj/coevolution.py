@@ -114,12 +114,12 @@ def record(history: np.ndarray, fitness: np.ndarray) -> np.ndarray:
 
 
 def spread_mm(positions: np.ndarray) -> float:
-    """Mean distance from each pattern to its nearest other pattern (how spread out they are)."""
-    if len(positions) < 2:
+    """Mean distance between two patterns (0 when all stand at one point, as in the paper's Fig. 8)."""
+    m = len(positions)
+    if m < 2:
         return 0.0
     d = np.hypot(*(positions[:, None, :2] - positions[None, :, :2]).transpose(2, 0, 1))
-    np.fill_diagonal(d, np.inf)
-    return float(d.min(axis=1).mean())
+    return float(d.sum() / (m * (m - 1)))
 
 
 def _jobs(cfg: Config, generation: int, phase: int, robots: np.ndarray, patterns: np.ndarray,

@@ -51,8 +51,8 @@ class Patterns:
     selection_rate: float = field(default=0.2, metadata=_rng(0, 1, lo_open=True))
     crossover_rate: float = field(default=0.8, metadata=_rng(0, 1))
     # a pattern has 3 genes; 0.002 per gene would almost never mutate one
-    mutation_rate: float = field(default=0.1, metadata=_rng(0, 1))
-    mutation_sigma_mm: float = field(default=100.0, metadata=_rng(0))
+    mutation_rate: float = field(default=0.5, metadata=_rng(0, 1))
+    mutation_sigma_mm: float = field(default=150.0, metadata=_rng(0))
     mutation_sigma_heading: float = field(default=0.5, metadata=_rng(0))
     elitism: bool = True
 

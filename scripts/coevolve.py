@@ -89,6 +89,8 @@ def main(argv=None):
     from khepmj.world import World
 
     world = World(cfg.arena)
+    if cfg.coevolution.scheme == "ga_fixed":
+        world.check_start(*cfg.coevolution.fixed_start[:2], "coevolution.fixed_start")
     if rundir is None:
         rundir = RunDir.create(args.out or default_dir(cfg.method), cfg.to_dict())
         state = initial_state(cfg, world)

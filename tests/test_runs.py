@@ -1,0 +1,111 @@
+"""Run folders from the command line: reproducible, resumable after SIGKILL, bad input refused."""
+
+import csv
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+COEVOLVE = [sys.executable, str(ROOT / "scripts" / "coevolve.py")]
+TINY = ["--method", "6", "--seed", "3", "--no-progress", "--set", "robots.population=12",
+        "--set", "patterns.population=6", "--set", "evaluation.max_steps=120", "--set", "run.grid_png=false"]
+
+
+def _log(path):
+    with open(path / "log.csv") as f:
+        rows = list(csv.DictReader(f))
+    return [{k: v for k, v in r.items() if k != "wall_seconds"} for r in rows]
+
+
+def _run(args, **kw):
+    return subprocess.run(COEVOLVE + args, capture_output=True, text=True, cwd=ROOT, **kw)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ref") / "run"
+    r = _run(TINY + ["--generations", "5", "--threads", "2", "--out", str(out)])
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+def test_run_folder_contents(reference):
+    for name in ("config.yaml", "log.csv", "patterns.csv", "best.npz", "checkpoint.npz",
+                 "evolution.png", "patterns.png"):
+        assert (reference / name).stat().st_size > 0, name
+    rows = _log(reference)
+    assert [int(r["generation"]) for r in rows] == list(range(5))
+    assert all(int(r["evaluations"]) == 3 * 6 + 12 * 3 * 2 for r in rows)
+    with np.load(reference / "checkpoint.npz", allow_pickle=False) as a:
+        assert int(a["generation"]) == 5 and a["robots"].shape == (12, 323)
+    with np.load(reference / "best.npz", allow_pickle=False) as a:
+        assert a["genome"].shape == (323,)
+
+
+def test_same_seed_same_log_with_one_thread(reference, tmp_path):
+    r = _run(TINY + ["--generations", "5", "--threads", "1", "--out", str(tmp_path / "one")])
+    assert r.returncode == 0, r.stderr
+    assert _log(tmp_path / "one") == _log(reference)
+
+
+def test_killed_and_resumed_run_matches(reference, tmp_path):
+    out = tmp_path / "killed"
+    proc = subprocess.Popen(COEVOLVE + TINY + ["--generations", "5", "--out", str(out)], cwd=ROOT,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and not (out / "checkpoint.npz").exists():
+        time.sleep(0.05)
+    time.sleep(random.Random(os.getpid()).uniform(0.0, 1.5))
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    r = _run(["--resume", str(out), "--no-progress"])
+    assert r.returncode == 0, r.stderr
+    assert _log(out) == _log(reference)
+
+
+def _one_line_error(r):
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert "Traceback" not in r.stderr
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("error: "), r.stderr
+    return lines[0]
+
+
+def test_bad_inputs(reference, tmp_path):
+    assert "unknown method 9" in _one_line_error(_run(["--method", "9"]))
+    assert "did you mean 'robots.population'" in _one_line_error(_run(["--set", "robots.populaton=5"]))
+    assert "out of range" in _one_line_error(_run(["--set", "robots.population=0"]))
+    assert "out of range" in _one_line_error(_run(["--set", "robots.crossover_rate=1.5"]))
+    assert "must be an integer" in _one_line_error(_run(["--set", "generations=many"]))
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("robots: [1,\n")
+    assert "malformed YAML" in _one_line_error(_run(["--config", str(bad)]))
+    no_lamp = tmp_path / "nolamp.xml"
+    no_lamp.write_text((ROOT / "arena" / "empty.xml").read_text().replace('name="lamp"', 'name="sun"'))
+    assert "no site named 'lamp'" in _one_line_error(_run(["--arena", str(no_lamp), "--out", str(tmp_path / "x")]))
+    assert "overlaps" in _one_line_error(_run(["--method", "1", "--set", "coevolution.fixed_start=[700,250,0]",
+                                               "--set", "robots.population=4", "--out", str(tmp_path / "y")]))
+    before = (reference / "log.csv").read_text()
+    assert "already exists" in _one_line_error(_run(TINY + ["--out", str(reference)]))
+    assert "config differs" in _one_line_error(_run(["--resume", str(reference), "--seed", "4"]))
+    assert "not a run folder" in _one_line_error(_run(["--resume", str(tmp_path)]))
+    assert (reference / "log.csv").read_text() == before, "nothing overwritten"
+
+
+def test_evaluate_script(reference, tmp_path):
+    out = tmp_path / "rate.json"
+    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "evaluate.py"), str(reference), "--trials", "1",
+                        "--json", str(out)], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    import json
+
+    res = json.loads(out.read_text())
+    assert 0 <= res["success_rate"] <= 1 and len(res["per_point"]) == 100
+    assert "success_rate" in r.stdout
