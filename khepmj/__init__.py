@@ -1,7 +1,8 @@
 """khepmj: Sakamoto and Zhao's co-evolution of Khepera controllers, on MuJoCo."""
 
-from khepmj.controller import GENOME_LENGTH  # noqa: E402
 import warnings
+
+from khepmj.controller import GENOME_LENGTH  # noqa: E402
 
 # dm_control imports glfw, which warns on every machine without a display
 warnings.filterwarnings("ignore", message=".*DISPLAY environment variable.*")

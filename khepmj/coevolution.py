@@ -28,7 +28,7 @@ import numpy as np
 from khepmj import ga
 from khepmj.config import Config
 from khepmj.controller import GENOME_LENGTH
-from khepmj.fitness import B_MM, C, D, A
+from khepmj.fitness import B_MM, A, C, D
 from khepmj.noise import derive_seed
 from khepmj.simulator import Jobs
 from khepmj.world import World

@@ -73,9 +73,13 @@ class KheperaEnv(dm_env.Environment):
         self._start: tuple[float, float, float] | None = None
         self._noise_seed: int | None = None
         self._steps = 0
+        self._distance = float("nan")
         self._reset_next = True
         self._renderer = None
         self._render_data = mujoco.MjData(world.model)
+        self._scene_option = mujoco.MjvOption()
+        # the eight IR rays would hide the robot in a view of the whole arena
+        self._scene_option.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = False
 
     # --- dm_env.Environment -----------------------------------------------------
     def reset(self) -> dm_env.TimeStep:
@@ -128,6 +132,10 @@ class KheperaEnv(dm_env.Environment):
         return self._sim.world
 
     @property
+    def max_steps(self) -> int:
+        return self._sim.max_steps
+
+    @property
     def start(self) -> tuple[float, float, float] | None:
         """(x mm, y mm, heading rad) of the current episode; None before the first reset."""
         return self._start
@@ -141,6 +149,11 @@ class KheperaEnv(dm_env.Environment):
     def steps(self) -> int:
         """Control steps taken in the current episode."""
         return self._steps
+
+    @property
+    def distance_mm(self) -> float:
+        """Distance from the robot's centre to the goal now (mm), as the evaluator measures it."""
+        return self._distance
 
     @property
     def job(self) -> Jobs:
@@ -214,7 +227,7 @@ class KheperaEnv(dm_env.Environment):
         renderer = self._renderer_for(int(height), int(width))
         view = _top_camera(self.world, width / height) if camera is None else camera
         try:
-            renderer.update_scene(data, camera=view)
+            renderer.update_scene(data, camera=view, scene_option=self._scene_option)
         except ValueError as exc:
             raise KhepmjError(f"camera {camera!r}: {exc} (None gives the top-down view)") from None
         return renderer.render()
@@ -265,9 +278,11 @@ def _check_noise_seed(seed) -> int:
 def _arena_extent_mm(world: World) -> tuple[np.ndarray, np.ndarray]:
     """Lower-left and upper-right corners (mm) of a box holding every wall and obstacle."""
     fp = world.footprints
-    box_r = np.hypot(fp.box_half[:, 0], fp.box_half[:, 1])[:, None]
-    lo = np.concatenate([fp.box_centre - box_r, fp.disc_centre - fp.disc_radius[:, None]])
-    hi = np.concatenate([fp.box_centre + box_r, fp.disc_centre + fp.disc_radius[:, None]])
+    c, s = np.abs(np.cos(fp.box_yaw)), np.abs(np.sin(fp.box_yaw))
+    hx, hy = fp.box_half[:, 0], fp.box_half[:, 1]
+    box_half = np.stack([c * hx + s * hy, s * hx + c * hy], -1)  # of each rotated box's bounding box
+    lo = np.concatenate([fp.box_centre - box_half, fp.disc_centre - fp.disc_radius[:, None]])
+    hi = np.concatenate([fp.box_centre + box_half, fp.disc_centre + fp.disc_radius[:, None]])
     return lo.min(axis=0), hi.max(axis=0)
 
 

@@ -5,8 +5,14 @@ import pytest
 
 from khepmj import config
 from khepmj.backends import LocalBackend, SimulatorSettings
-from khepmj.coevolution import (Evolution, initial_state, inter_generation_fitness, record,
-                                sharing_counts, spread_mm)
+from khepmj.coevolution import (
+    Evolution,
+    initial_state,
+    inter_generation_fitness,
+    record,
+    sharing_counts,
+    spread_mm,
+)
 
 
 def _evolution(world, method, overrides=()):

@@ -1,0 +1,134 @@
+"""Off-screen videos and the grid picture: real files, decoded back and looked at."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import imageio.v3 as iio
+import numpy as np
+import pytest
+
+from khepmj import gl, render
+from khepmj.controller import GENOME_LENGTH, N_HIDDEN, N_INPUTS
+from khepmj.errors import KhepmjError
+from khepmj.simulator import BatchSimulator
+
+ROOT = Path(__file__).resolve().parent.parent
+SCRIPT = ROOT / "scripts" / "render.py"
+START = np.array([[150.0, 480.0, 0.3]])  # open floor, 200 mm of straight line ahead
+
+
+@pytest.fixture(scope="module")
+def forward():
+    """A controller that always drives forward: every hidden unit pushes both outputs high."""
+    genome = np.zeros(GENOME_LENGTH)
+    genome[N_INPUTS * N_HIDDEN:] = 1.0
+    return genome
+
+
+def robot_centroid(frame: np.ndarray) -> np.ndarray | None:
+    """Mean pixel (column, row) of the green chassis (rgba 0.15 0.55 0.25), or None."""
+    f = frame.astype(int)
+    mask = (f[..., 1] - f[..., 0] > 25) & (f[..., 1] - f[..., 2] > 15)  # H.264 blurs its colour
+    if mask.sum() < 3:
+        return None
+    rows, cols = np.nonzero(mask)
+    return np.array([cols.mean(), rows.mean()])
+
+
+def test_mp4_has_the_frames_and_the_robot_moves_as_recorded(paper_world, forward, tmp_path):
+    out = tmp_path / "run.mp4"
+    n = render.write_video(forward, paper_world, out, starts=START, max_steps=40, size=(96, 96),
+                           every=1, hold_s=0)
+    assert n == 41 == render.frame_count([40], 1, 30, hold_s=0)
+    frames = iio.imread(out, index=None)
+    assert frames.shape == (41, 96, 96, 3)
+    assert frames.std() > 10  # not blank
+    assert np.abs(frames[-1].astype(int) - frames[0]).mean() > 0.3  # changes over time
+    path = render.record(forward, paper_world, START, max_steps=40).trajectories[0]
+    assert len(path) == 41
+    moved_mm = path[-1, :2] - path[0, :2]
+    assert np.hypot(*moved_mm) > 150  # it did drive
+    first, last = robot_centroid(frames[0]), robot_centroid(frames[-1])
+    assert first is not None and last is not None
+    moved_px = (last - first) * [1, -1]  # image rows grow downwards, y upwards
+    cos = moved_px @ moved_mm / (np.hypot(*moved_px) * np.hypot(*moved_mm))
+    assert cos > 0.95
+    # the whole arena (~1040 mm) fits the frame: 200 mm is about a fifth of it
+    assert 0.12 < np.hypot(*moved_px) / 96 < 0.25
+
+
+def test_gif_from_spread_test_points(paper_world, forward, tmp_path):
+    out = tmp_path / "run.gif"
+    n = render.write_video(forward, paper_world, out, starts=2, max_steps=10, size=(64, 48), fps=20,
+                           every=5, hold_s=0.1)
+    assert n == 2 * (3 + 2)  # steps 0, 5, 10 and two held frames, per start
+    frames = iio.imread(out, index=None)
+    assert frames.shape == (n, 48, 64, 3)
+    assert frames.std() > 10
+
+
+def test_grid_png(paper_world, forward, tmp_path):
+    out = tmp_path / "grid.png"
+    sim = BatchSimulator(paper_world, max_steps=20)
+    result = render.write_grid_png(forward, paper_world, out, trials=1, simulator=sim)
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    image = iio.imread(out)
+    assert image.shape[0] >= 400 and image.shape[1] >= 400
+    assert image[..., :3].std() > 20
+    assert len(result["per_point"]) == 100 and 0.0 <= result["success_rate"] <= 1.0
+
+
+def test_mp4_refuses_odd_sizes(paper_world, forward, tmp_path):
+    with pytest.raises(KhepmjError, match="even"):
+        render.write_video(forward, paper_world, tmp_path / "a.mp4", starts=START, size=(95, 96))
+    with pytest.raises(KhepmjError, match=r"\.mp4 or \.gif"):
+        render.write_video(forward, paper_world, tmp_path / "a.avi", starts=START)
+
+
+def run_script(*args, env=None):
+    env = dict(os.environ, **(env or {}))
+    env.pop("PYOPENGL_PLATFORM", None)  # set by this process's own GL context; a user's shell has none
+    return subprocess.run([sys.executable, str(SCRIPT), *map(str, args)], capture_output=True, text=True,
+                          env=env, timeout=120)
+
+
+def assert_one_line_error(done, *words):
+    assert done.returncode == 2, done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), done.stderr
+    assert "Traceback" not in done.stderr
+    for word in words:
+        assert word in lines[0]
+
+
+def test_script_renders_a_run_folder(forward, tmp_path):
+    run = tmp_path / "run"
+    run.mkdir()
+    np.savez(run / "best.npz", genome=forward)
+    (run / "config.yaml").write_text("arena: empty\nevaluation:\n  max_steps: 6\n")
+    done = run_script(run, "--out", tmp_path / "v.mp4", "--size", "48x48", "--starts", "1", "--every", "3")
+    assert done.returncode == 0, done.stderr
+    assert iio.imread(tmp_path / "v.mp4", index=None).shape == (3 + 15, 48, 48, 3)  # 0, 3, 6; 0.5 s held
+
+
+def test_script_bad_inputs(forward, tmp_path):
+    npz = tmp_path / "c.npz"
+    np.savez(npz, genome=forward)
+    np.savez(tmp_path / "w.npz", weights=forward)
+    out = tmp_path / "x.mp4"
+    assert_one_line_error(run_script(tmp_path / "nope.npz", "--out", out), "nope.npz", "not found")
+    assert_one_line_error(run_script(tmp_path / "w.npz", "--out", out), "genome", "weights")
+    assert_one_line_error(run_script(npz, "--out", out, "--size", "big"), "--size", "WIDTHxHEIGHT")
+    assert_one_line_error(run_script(npz, "--out", out, "--starts", "280,320,0"), "obstacle_block")
+    assert not out.exists()
+
+
+def test_missing_gl_names_the_debian_package(forward, tmp_path):
+    if gl.probe("osmesa") is None:
+        pytest.skip("osmesa works here: no missing back end to report")
+    npz = tmp_path / "c.npz"
+    np.savez(npz, genome=forward)
+    done = run_script(npz, "--out", tmp_path / "x.mp4", "--steps", "2", env={"MUJOCO_GL": "osmesa"})
+    assert_one_line_error(done, "libosmesa6", "MUJOCO_GL=osmesa")
