@@ -160,6 +160,8 @@ BAD = {
     "truncated objects": ("lamp", lambda ls: ls[:-1], (), "truncated at line 87"),
     "bad bitmap word": ("lamp", lambda ls: ls[:7] + ["zz," + ls[7].split(",", 1)[1]] + ls[8:], (),
                         "line 8: bitmap word 'zz'"),
+    "bad header": ("lamp", _replace_line(1, "x,1"), (), "line 1: the header starts with OBJ = 'x'"),
+    "gap in the walls": ("lamp", lambda ls: ls[:9] + ls[10:], (), "its bricks enclose no space"),
     "unknown type": ("lamp", _replace_line(88, "7,500,500,0,0"), (), "line 88: unknown object type 7"),
     "bad number": ("lamp", _replace_line(88, "2,500,5x0,0,0"), (), "line 88: Y '5x0'"),
     "goal lamp out of range": ("T", None, ("--goal-lamp", "3"), "--goal-lamp 3: T.world has 3 lamp(s)"),
