@@ -58,6 +58,10 @@ class World:
             raise KhepmjError(f"arena file {self.arena_path}: does not compile: {_first_line(exc)}") from None
         self.model.opt.timestep = motion.TIMESTEP_S
         self.model.opt.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+        # No solver warm start: a step then depends on the state alone, so a rollout cut into
+        # any number of calls (one per control step, as the evaluator makes) is bit-identical
+        # to one continuous rollout; with it, the cold start of every call would leak in.
+        self.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_WARMSTART)
         self._read_robot()
         self._read_lamps()
         self.footprints = _footprints(self.model, self._robot_bodies, self.arena_path)
@@ -206,6 +210,11 @@ def _compose(arena_path: Path) -> mjcf.RootElement:
     except Exception as exc:  # lxml and dm_control raise several kinds
         raise KhepmjError(f"arena file {arena_path}: not valid MJCF: {_first_line(exc)}") from None
     robot = mjcf.from_path(str(ROBOT_XML))
+    # the floor touches only the wheels and casters (contact bit 2): the chassis never
+    # reaches it, and skipping that pair every step is free speed
+    for geom in arena.worldbody.find_all("geom"):
+        if geom.type == "plane":
+            geom.contype, geom.conaffinity = 2, 2
     frame = arena.worldbody.attach(robot)
     frame.add("freejoint", name="base")
     # a small arena: rollout resets each robot's mjData once per control step, and

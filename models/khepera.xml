@@ -17,14 +17,14 @@
       <geom rgba="0.15 0.55 0.25 1"/>
       <default class="wheel">
         <geom type="sphere" size="0.0065" mass="0.005" friction="1.0 0.005 0.0001"
-              condim="3" priority="1" rgba="0.1 0.1 0.1 1"/>
+              condim="3" priority="1" contype="3" conaffinity="3" rgba="0.1 0.1 0.1 1"/>
       </default>
       <default class="wheel_visual">
         <geom type="cylinder" size="0.0065 0.0015" contype="0" conaffinity="0"
               mass="0" rgba="0.1 0.1 0.1 1" group="1"/>
       </default>
       <default class="caster">
-        <geom type="sphere" size="0.003" mass="0.001" condim="1" friction="0 0 0" priority="1"
+        <geom type="sphere" size="0.003" mass="0.001" condim="1" friction="0 0 0" priority="1" contype="3" conaffinity="3"
               rgba="0.6 0.6 0.6 1"/>
       </default>
       <default class="ir">
@@ -40,8 +40,8 @@
       <!-- a white mark on the front half, so videos show which way it faces -->
       <geom name="heading_mark" type="box" size="0.012 0.004 0.0005" pos="0.012 0 0.0305"
             contype="0" conaffinity="0" mass="0" rgba="1 1 1 1"/>
-      <geom name="caster_front" class="caster" pos="0.020 0 0.003"/>
-      <geom name="caster_back" class="caster" pos="-0.020 0 0.003"/>
+      <geom name="caster_front" class="caster" pos="0.020 0 0.0035"/>
+      <geom name="caster_back" class="caster" pos="-0.020 0 0.0035"/>
 
       <body name="wheel_left" pos="0 0.025 0.0065">
         <joint name="wheel_left" type="hinge" axis="0 1 0" armature="0.000002"/>

@@ -55,3 +55,24 @@ def test_bad_jobs_refused(paper_world):
         sim.evaluate(np.zeros((1, 100)), Jobs.make(0, 500, 500, 0, 0))
     with pytest.raises(KhepmjError, match="overlaps"):
         sim.evaluate(np.zeros((1, GENOME_LENGTH)), Jobs.make(0, 700, 250, 0, 0))
+
+
+def test_rollout_cut_anywhere_equals_one_rollout(paper_world, rng):
+    """No solver warm start: a step depends on the state alone, so per-step calls change nothing."""
+    import mujoco
+    from mujoco import rollout
+
+    from khepmj import motion
+
+    m = paper_world.model
+    pts = paper_world.sample_free(rng, 20)
+    s0 = paper_world.initial_states(pts[:, 0], pts[:, 1], rng.uniform(-3, 3, 20))
+    ctrl = np.repeat(rng.choice([-1.0, 1.0], (20, 12, 2)), 10, axis=1) * motion.WHEEL_SPEED_RAD_S
+    with rollout.Rollout(nthread=2) as r:
+        datas = [mujoco.MjData(m) for _ in range(2)]
+        whole, _ = r.rollout([m] * 20, datas, s0, ctrl)
+        s = s0
+        for k in range(ctrl.shape[1]):
+            part, _ = r.rollout([m] * 20, datas, s, ctrl[:, k:k + 1])
+            s = part[:, -1].copy()
+    np.testing.assert_array_equal(s, whole[:, -1])
