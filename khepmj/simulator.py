@@ -17,8 +17,11 @@ from mujoco import rollout as mj_rollout
 from khepmj import controller, motion, noise, sensors
 from khepmj.errors import KhepmjError
 from khepmj.fitness import MAX_STEPS, fitness
+from khepmj.workers import Workers
 from khepmj.world import World
 
+SHARD_MIN_JOBS = 32   # below this many jobs per core a batch stays in this process
+SHARDS_PER_CORE = 1   # one big shard per core: numpy costs per step are fixed, so big batches amortise them
 GOAL_RADIUS_MM = 50.0  # centre of the robot within 50 mm of the lamp: the 55 mm robot touches its 34 mm base
 
 
@@ -84,7 +87,11 @@ class Outcomes:
 
 
 class BatchSimulator:
-    """Evaluate controllers in a world, B jobs at a time, on `threads` cores."""
+    """Evaluate controllers in a world, B jobs at a time, on `threads` cores.
+
+    With more than one core, a batch is cut into contiguous shards, a few per core, run by
+    worker processes (khepmj.workers); a small batch, or threads=1, runs in this process.
+    """
 
     def __init__(self, world: World | None = None, threads: int | None = None,
                  max_steps: int = MAX_STEPS, goal_radius_mm: float = GOAL_RADIUS_MM,
@@ -95,9 +102,14 @@ class BatchSimulator:
         self.goal_radius_mm = float(goal_radius_mm)
         self.noise = bool(noise)
         self.occlusion = bool(occlusion)
-        self._rollout = mj_rollout.Rollout(nthread=self.threads if self.threads > 1 else 0)
-        self._datas = [mujoco.MjData(self.world.model) for _ in range(max(self.threads, 1))]
+        self._rollout = mj_rollout.Rollout(nthread=0)
+        self._datas = [mujoco.MjData(self.world.model)]
         self._models = []  # one entry per batch row, as rollout's fast path wants
+        self._workers = None
+        if self.threads > 1:
+            kwargs = dict(max_steps=self.max_steps, goal_radius_mm=self.goal_radius_mm,
+                          noise=self.noise, occlusion=self.occlusion)
+            self._workers = Workers(self.threads, str(self.world.arena_path), kwargs)
 
     def _model_list(self, n: int) -> list:
         if len(self._models) < n:
@@ -106,6 +118,8 @@ class BatchSimulator:
 
     def close(self):
         self._rollout.close()
+        if self._workers is not None:
+            self._workers.close()
 
     def __enter__(self):
         return self
@@ -125,6 +139,15 @@ class BatchSimulator:
     def evaluate(self, genomes, jobs: Jobs, trajectory: bool = False) -> Outcomes:
         genomes = controller.check_genomes(genomes)
         self.check_jobs(genomes, jobs)
+        n = len(jobs)
+        if self._workers is None or n < SHARD_MIN_JOBS * self.threads:
+            return self._evaluate_here(genomes, jobs, trajectory)
+        cuts = np.linspace(0, n, SHARDS_PER_CORE * self.threads + 1).astype(int)
+        shards = [jobs.take(slice(a, b)) for a, b in zip(cuts[:-1], cuts[1:]) if b > a]
+        return Outcomes.concatenate(self._workers.map(genomes, shards, trajectory))
+
+    def _evaluate_here(self, genomes: np.ndarray, jobs: Jobs, trajectory: bool) -> Outcomes:
+        """The lockstep loop on this process's one core."""
         n = len(jobs)
         out = Outcomes(np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=bool),
                        self.max_steps, [None] * n if trajectory else None)

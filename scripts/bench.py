@@ -14,12 +14,12 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+import numpy as np  # noqa: E402
+
 from khepmj.cli import run  # noqa: E402
 
 
 def _jobs(world, n, seed=0):
-    import numpy as np
-
     from khepmj.controller import GENOME_LENGTH
     from khepmj.simulator import Jobs
 
@@ -29,33 +29,48 @@ def _jobs(world, n, seed=0):
     return genomes, Jobs.make(np.arange(n), pts[:, 0], pts[:, 1], rng.uniform(-np.pi, np.pi, n), np.arange(n))
 
 
-def closed_loop(world, genomes, jobs, threads, steps):
-    from khepmj.simulator import BatchSimulator
+def record_controls(world, genomes, jobs, steps):
+    """Each control step's wheel commands (B, 2) as the evaluator chooses them (one core)."""
+    from khepmj import simulator
 
-    with BatchSimulator(world, threads=threads, max_steps=steps) as sim:
-        t = time.perf_counter()
-        out = sim.evaluate(genomes, jobs)
-        return out.steps.sum() / (time.perf_counter() - t)
+    record, apply = [], simulator.LockstepBatch.apply
+
+    def spy(batch, speeds):
+        record.append(np.array(speeds))
+        return apply(batch, speeds)
+
+    simulator.LockstepBatch.apply = spy
+    try:
+        with simulator.BatchSimulator(world, threads=1, max_steps=steps, goal_radius_mm=1e-9) as sim:
+            sim.evaluate(genomes, jobs)
+    finally:
+        simulator.LockstepBatch.apply = apply
+    return record
 
 
-def open_loop(world, jobs, threads, steps):
-    """mujoco.rollout of the same batch, all steps in one call: MuJoCo's own limit."""
+def closed_loop(sim, genomes, jobs):
+    """The evaluator, timed (its worker processes already started)."""
+    t = time.perf_counter()
+    out = sim.evaluate(genomes, jobs)
+    return out.steps.sum() / (time.perf_counter() - t)
+
+
+def open_loop(world, jobs, threads, controls):
+    """mujoco.rollout of the same robots under the very wheel commands the closed loop chose,
+    all steps in one call: the same physics with no Python between steps (MuJoCo's own limit)."""
     import mujoco
-    import numpy as np
     from mujoco import rollout
 
     from khepmj import motion
 
     m = world.model
     states = world.initial_states(jobs.x_mm, jobs.y_mm, jobs.heading)
-    rng = np.random.default_rng(1)
-    ctrl = np.repeat(rng.choice([-1.0, 1.0], (len(jobs), steps // 10 + 1, 2)), 10, axis=1)[:, :steps]
-    ctrl = np.repeat(ctrl * motion.WHEEL_SPEED_RAD_S, motion.SUBSTEPS, axis=1)
+    ctrl = np.repeat(np.stack(controls, axis=1), motion.SUBSTEPS, axis=1)
     with rollout.Rollout(nthread=threads if threads > 1 else 0) as r:
         datas = [mujoco.MjData(m) for _ in range(max(threads, 1))]
         t = time.perf_counter()
         r.rollout([m] * len(jobs), datas, states, ctrl)
-        return len(jobs) * steps / (time.perf_counter() - t)
+        return len(jobs) * len(controls) / (time.perf_counter() - t)
 
 
 def naive(world, genomes, jobs, steps):
@@ -101,10 +116,19 @@ def evaluator_bench(args):
     threads = args.threads or os.cpu_count()
     genomes, jobs = _jobs(world, args.batch)
     reps = {"closed": [], "closed1": [], "open": []}
+    from khepmj.simulator import BatchSimulator
+
+    # the goal radius is ~0 so every robot runs all its steps: the same work as the open loop
+    controls = record_controls(world, genomes, jobs, args.steps)
+    sims = {t: BatchSimulator(world, threads=t, max_steps=args.steps, goal_radius_mm=1e-9)
+            for t in (threads, 1)}
+    sims[threads].evaluate(genomes, jobs.take(slice(0, 200)))  # start the worker processes
     for _ in range(args.repeats):  # interleaved, so machine noise hits all alike
-        reps["closed"].append(closed_loop(world, genomes, jobs, threads, args.steps))
-        reps["open"].append(open_loop(world, jobs, threads, args.steps))
-        reps["closed1"].append(closed_loop(world, genomes, jobs, 1, args.steps))
+        reps["closed"].append(closed_loop(sims[threads], genomes, jobs))
+        reps["open"].append(open_loop(world, jobs, threads, controls))
+        reps["closed1"].append(closed_loop(sims[1], genomes, jobs))
+    for sim in sims.values():
+        sim.close()
     small = jobs.take(slice(0, 4))
     naive_rate = statistics.median(naive(world, genomes, small, args.steps) for _ in range(args.repeats))
     med = {k: statistics.median(v) for k, v in reps.items()}

@@ -1,0 +1,50 @@
+"""Worker processes for the evaluator: one single-threaded lockstep loop per core.
+
+mujoco.rollout keeps the GIL while it steps, so with threads the numpy work between
+control steps (sensors, MLP) leaves the other cores idle. A process per core runs its
+own loop on its own shard: Python and physics then overlap across cores. A worker
+builds its world once and keeps it; jobs come back in job order, and a job's answer
+does not depend on which worker ran it.
+"""
+
+import multiprocessing
+import os
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+_SIM = None  # the worker process's own simulator
+
+
+def _init(arena: str, kwargs: dict) -> None:
+    global _SIM
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    from khepmj.simulator import BatchSimulator
+    from khepmj.world import World
+
+    _SIM = BatchSimulator(World(arena), threads=1, **kwargs)
+
+
+def _evaluate(genomes, jobs, trajectory):
+    return _SIM._evaluate_here(genomes, jobs, trajectory)
+
+
+class Workers:
+    """A pool of `n` worker processes, started on first use."""
+
+    def __init__(self, n: int, arena: str, kwargs: dict):
+        self.n, self.arena, self.kwargs = n, arena, kwargs
+        self._pool = None
+
+    def map(self, genomes: np.ndarray, shards: list, trajectory: bool) -> list:
+        if self._pool is None:
+            ctx = multiprocessing.get_context("spawn")  # fork would copy MuJoCo's and Ray's threads
+            self._pool = ProcessPoolExecutor(self.n, mp_context=ctx, initializer=_init,
+                                             initargs=(self.arena, self.kwargs))
+        futures = [self._pool.submit(_evaluate, genomes, shard, trajectory) for shard in shards]
+        return [f.result() for f in futures]
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(cancel_futures=True)
+            self._pool = None
