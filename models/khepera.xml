@@ -35,8 +35,14 @@
 
   <worldbody>
     <body name="chassis" childclass="khepera">
-      <!-- 55 g body: a 55 mm disc from 4 mm to 30 mm above the floor -->
-      <geom name="chassis" type="cylinder" size="0.0275 0.013" pos="0 0 0.017" mass="0.055"/>
+      <!-- 55 g body: a 55 mm disc from 4 mm to 30 mm above the floor. It collides as a
+           27.5 mm sphere at mid-height: against upright walls and posts it touches exactly
+           where the disc does, and sphere contacts are analytic (a cylinder's needs the
+           general convex solver, the most expensive part of a step against a wall) -->
+      <geom name="chassis" type="sphere" size="0.0275" pos="0 0 0.017" mass="0" group="3"/>
+      <!-- the disc carries the mass (and so the inertia of a disc) -->
+      <geom name="chassis_visual" type="cylinder" size="0.0275 0.013" pos="0 0 0.017"
+            contype="0" conaffinity="0" mass="0.055"/>
       <!-- a white mark on the front half, so videos show which way it faces -->
       <geom name="heading_mark" type="box" size="0.012 0.004 0.0005" pos="0.012 0 0.0305"
             contype="0" conaffinity="0" mass="0" rgba="1 1 1 1"/>
