@@ -62,6 +62,10 @@ def outputs(w_in: np.ndarray, w_out: np.ndarray, x: np.ndarray) -> np.ndarray:
     return _sigmoid(np.matmul(hidden[:, None, :], w_out)[:, 0])
 
 
+# (first high, second high) as 2 * first + second -> action
+_ACTION_OF = np.array([motion.BACK, motion.TURN_LEFT, motion.TURN_RIGHT, motion.FORWARD])
+
+
 def actions(out: np.ndarray) -> np.ndarray:
     """The paper's four actions from the two outputs and 0.5 (output above 0.5 = 'high').
 
@@ -69,11 +73,7 @@ def actions(out: np.ndarray) -> np.ndarray:
     first low, second high: turn left.
     """
     high = out > 0.5
-    return np.select(
-        [high[:, 0] & high[:, 1], ~high[:, 0] & ~high[:, 1], high[:, 0]],
-        [motion.FORWARD, motion.BACK, motion.TURN_RIGHT],
-        motion.TURN_LEFT,
-    )
+    return _ACTION_OF[high[:, 0].astype(np.int64) * 2 + high[:, 1]]
 
 
 def wheel_speeds(action: np.ndarray, motor_u: np.ndarray | None) -> np.ndarray:

@@ -25,6 +25,7 @@ LIGHT_MIN = 50.0
 LIGHT_RANGE_MM = 250.0
 LIGHT_HALF_ANGLE = np.deg2rad(60.0)
 LIGHT_DEPTH = 450.0
+SENSOR_REACH_MM = 30.0  # every sensor sits within 26 mm of the robot's centre
 
 
 def ir_counts(distance_mm: np.ndarray, u: np.ndarray | None) -> np.ndarray:
@@ -70,10 +71,17 @@ def read(state_ir_m, x_mm, y_mm, heading, world, keys, step, occlusion=False, no
     """All 16 readings for a batch: (ir (B, 8), light (B, 8), motor uniforms (B, 2) or None)."""
     u = noise.uniform(keys, step) if noisy else None
     ir = ir_counts(state_ir_m * 1000.0, None if u is None else u[:, noise.IR_CHANNELS])
-    xy, direction = sensor_poses(x_mm, y_mm, heading, world.sensor_pos_mm, world.sensor_angle)
-    visible = None
-    if occlusion:
-        visible = ~world.footprints.segment_blocked(xy[:, :, None, :], world.lamps_mm[None, None])
-    light_u = None if u is None else u[:, noise.LIGHT_CHANNELS]
-    light = light_readings(xy, direction, world.lamps_mm, light_u, visible)
+    light = np.full(ir.shape, LIGHT_DARK)
+    # most robots are far from every lamp most of the time: only the near ones need the geometry
+    gap = np.hypot(x_mm[:, None] - world.lamps_mm[None, :, 0], y_mm[:, None] - world.lamps_mm[None, :, 1])
+    near = np.nonzero((gap < LIGHT_RANGE_MM + SENSOR_REACH_MM).any(axis=1))[0]
+    if len(near):
+        xy, direction = sensor_poses(x_mm[near], y_mm[near], heading[near], world.sensor_pos_mm,
+                                     world.sensor_angle)
+        visible = None
+        if occlusion:
+            visible = ~world.footprints.segment_blocked(xy[:, :, None, :], world.lamps_mm[None, None])
+        light[near] = light_readings(xy, direction, world.lamps_mm, None, visible)
+    if u is not None:
+        light = light * (0.95 + 0.1 * u[:, noise.LIGHT_CHANNELS])
     return ir, light, None if u is None else u[:, noise.MOTOR_CHANNELS]

@@ -20,7 +20,7 @@ from khepmj.fitness import MAX_STEPS, fitness
 from khepmj.workers import Workers
 from khepmj.world import World
 
-SHARD_MIN_JOBS = 32   # below this many jobs per core a batch stays in this process
+SHARD_MIN_JOBS = 8    # below this many jobs per core a batch stays in this process
 SHARDS_PER_CORE = 1   # one big shard per core: numpy costs per step are fixed, so big batches amortise them
 GOAL_RADIUS_MM = 50.0  # centre of the robot within 50 mm of the lamp: the 55 mm robot touches its 34 mm base
 

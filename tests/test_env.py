@@ -184,7 +184,7 @@ def test_default_construction_draws_a_start_in_the_paper_arena():
     env = KheperaEnv()
     ts = env.reset()
     assert env.world.arena_path.name == "paper.xml" and env.max_steps == 2000
-    assert np.array_equal(ts.observation["pose"][:2], env.start[:2])
+    np.testing.assert_allclose(ts.observation["pose"][:2], env.start[:2], atol=1e-9)  # mm -> m -> mm
     env.world.check_start(*env.start[:2])
     assert isinstance(env.noise_seed, int) and 0 <= env.noise_seed < 2**63
     spec = env.observation_spec()
