@@ -1,10 +1,11 @@
 """Closed-loop batched evaluation: many robots stepped in lockstep by mujoco.rollout.
 
-One call of Rollout advances every active robot by one control step on all cores;
-between calls numpy reads the sensors and runs the MLP for the whole batch. A robot
-leaves the batch when it reaches the goal or runs out of steps, and stops costing
-time. A job's result depends only on the job and the world (noise is keyed by the
-job's seed, the MLP never mixes rows, rollouts are per-robot).
+One call of Rollout advances every active robot by one control step; between calls
+numpy reads the sensors and runs the MLP for the whole batch. A robot leaves the batch
+when it reaches the goal or runs out of steps, and stops costing time. On several
+cores, each core runs this loop on its own share of the jobs in a worker process.
+A job's result depends only on the job and the world (noise is keyed by the job's
+seed, the MLP never mixes rows, rollouts are per-robot, no solver warm start).
 """
 
 import os
@@ -21,7 +22,6 @@ from khepmj.workers import Workers
 from khepmj.world import World
 
 SHARD_MIN_JOBS = 8    # below this many jobs per core a batch stays in this process
-SHARDS_PER_CORE = 1   # one big shard per core: numpy costs per step are fixed, so big batches amortise them
 GOAL_RADIUS_MM = 50.0  # centre of the robot within 50 mm of the lamp: the 55 mm robot touches its 34 mm base
 
 
@@ -74,6 +74,11 @@ class Outcomes:
 
     def __len__(self) -> int:
         return len(self.steps)
+
+    def take(self, index) -> "Outcomes":
+        trajs = None if self.trajectories is None else [self.trajectories[i] for i in index]
+        return Outcomes(self.final_distance_mm[index], self.steps[index], self.reached[index],
+                        self.max_steps, trajs)
 
     @staticmethod
     def concatenate(parts) -> "Outcomes":
@@ -142,9 +147,11 @@ class BatchSimulator:
         n = len(jobs)
         if self._workers is None or n < SHARD_MIN_JOBS * self.threads:
             return self._evaluate_here(genomes, jobs, trajectory)
-        cuts = np.linspace(0, n, SHARDS_PER_CORE * self.threads + 1).astype(int)
-        shards = [jobs.take(slice(a, b)) for a, b in zip(cuts[:-1], cuts[1:]) if b > a]
-        return Outcomes.concatenate(self._workers.map(genomes, shards, trajectory))
+        # one big shard per core (numpy's cost per step is mostly fixed, so big batches
+        # amortise it), dealt round-robin so that fast and slow jobs spread evenly
+        rows = [np.arange(k, n, self.threads) for k in range(self.threads)]
+        parts = self._workers.map(genomes, [jobs.take(r) for r in rows], trajectory)
+        return Outcomes.concatenate(parts).take(np.argsort(np.concatenate(rows), kind="stable"))
 
     def _evaluate_here(self, genomes: np.ndarray, jobs: Jobs, trajectory: bool) -> Outcomes:
         """The lockstep loop on this process's one core."""
