@@ -9,7 +9,7 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
-from khepmj import gl, render
+from khepmj import render
 from khepmj.controller import GENOME_LENGTH, N_HIDDEN, N_INPUTS
 from khepmj.errors import KhepmjError
 from khepmj.simulator import BatchSimulator
@@ -125,10 +125,12 @@ def test_script_bad_inputs(forward, tmp_path):
     assert not out.exists()
 
 
-def test_missing_gl_names_the_debian_package(forward, tmp_path):
-    if gl.probe("osmesa") is None:
-        pytest.skip("osmesa works here: no missing back end to report")
+def test_missing_gl_names_the_debian_package(forward, tmp_path, monkeypatch):
+    # glfw needs a display: without one it is a back end that cannot work
+    monkeypatch.delenv("DISPLAY", raising=False)
     npz = tmp_path / "c.npz"
     np.savez(npz, genome=forward)
-    done = run_script(npz, "--out", tmp_path / "x.mp4", "--steps", "2", env={"MUJOCO_GL": "osmesa"})
-    assert_one_line_error(done, "libosmesa6", "MUJOCO_GL=osmesa")
+    done = run_script(npz, "--out", tmp_path / "x.mp4", "--steps", "2", env={"MUJOCO_GL": "glfw"})
+    assert_one_line_error(done, "libegl1", "MUJOCO_GL=glfw")
+    done = run_script(npz, "--out", tmp_path / "x.mp4", "--steps", "2", env={"MUJOCO_GL": "bogus"})
+    assert_one_line_error(done, "libosmesa6", "MUJOCO_GL=bogus")
