@@ -45,5 +45,6 @@ run:
   threads: null              # all cores
   backend: local
   ray_address: null
+  ray_actors: null           # Ray actors for this run (null: one per free CPU); fewer lets runs share a cluster
   grid_png: true             # the 100-start success picture at the end of a run
   grid_trials: 2

@@ -48,7 +48,7 @@ class LocalBackend:
 
 
 def make_backend(name: str, settings: SimulatorSettings, threads: int | None = None,
-                 ray_address: str | None = None, world: World | None = None):
+                 ray_address: str | None = None, world: World | None = None, ray_actors: int | None = None):
     """The backend called `name` ('local' or 'ray')."""
     if name == "local":
         return LocalBackend(settings, threads, world)
@@ -59,5 +59,5 @@ def make_backend(name: str, settings: SimulatorSettings, threads: int | None = N
             raise KhepmjError("--backend ray needs Ray: pip install -e \".[ray]\"") from None
         from khepmj.ray_backend import RayBackend
 
-        return RayBackend(settings, address=ray_address, threads_per_actor=threads)
+        return RayBackend(settings, address=ray_address, threads_per_actor=threads, num_actors=ray_actors)
     raise KhepmjError(f"unknown backend '{name}' (accepted: {', '.join(BACKENDS)})")

@@ -77,6 +77,7 @@ class Run:
     threads: int | None = field(default=None, metadata=_rng(1))
     backend: str = field(default="local", metadata={"choices": ("local", "ray")})
     ray_address: str | None = None
+    ray_actors: int | None = field(default=None, metadata=_rng(1))  # None: one per free CPU of the cluster
     grid_png: bool = True
     grid_trials: int = field(default=2, metadata=_rng(1))
 

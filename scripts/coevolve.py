@@ -99,7 +99,8 @@ def main(argv=None):
         rundir.truncate(state.generation)
     ev = cfg.evaluation
     settings = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise, ev.occlusion)
-    backend = make_backend(cfg.run.backend, settings, cfg.run.threads, cfg.run.ray_address, world)
+    backend = make_backend(cfg.run.backend, settings, cfg.run.threads, cfg.run.ray_address, world,
+                           cfg.run.ray_actors)
     evolution = Evolution(cfg, world, backend.evaluate)
     progress = Progress(cfg.generations, state.generation, enabled=not args.no_progress)
     print(f"method {cfg.method} ({cfg.coevolution.scheme}), {cfg.robots.population} robots, "

@@ -57,7 +57,12 @@ def test_inter_generation_fitness_is_the_mean_of_a_survivors_values(paper_world)
         before = state
         state, gen = evo.step(state)
         seen.append(before)
-    # the best robot of the last generation survived as an elite (row 0) with its record
+    # the best robot of the last generation survived as an elite (row 0) with its record:
+    # its window is the one it had, shifted by one generation, with the new value last
+    prev = seen[-1]
+    j = int(np.nonzero((prev.robots == state.robots[0]).all(axis=1))[0][0])
+    np.testing.assert_array_equal(state.history[0][:-1], prev.history[j][1:])
+    assert not np.isnan(state.history[0][-1])
     hist = state.history[0]
     valid = hist[~np.isnan(hist)]
     assert len(valid) >= 1
