@@ -142,7 +142,7 @@ def main() -> int:
         "ray": ray.__version__, "numpy": np.__version__, "machine": platform.machine(),
     }
     print(f"{control_steps:,} control steps per generation ({args.jobs} jobs, max {args.steps} steps)")
-    print(f"in-process, {args.threads} threads: median {med['local']:.2f} s = {rate['local']:,.0f} steps/s")
+    print(f"local backend, {args.threads} cores: median {med['local']:.2f} s = {rate['local']:,.0f} steps/s")
     print(f"ray, {n_actors} actors x {args.threads_per_actor} thread(s), {chunks} chunks/actor: "
           f"median {med['ray']:.2f} s = {rate['ray']:,.0f} steps/s")
     print(f"ray / in-process throughput: {res['ray_over_in_process_throughput']:.3f} "
