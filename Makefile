@@ -1,7 +1,7 @@
 # The README's two commands. PYTHON may point at a virtual environment's python.
 PYTHON ?= python3
 
-.PHONY: demo test run5 lint
+.PHONY: demo test run5
 
 demo:  ## set up, then run method 5 on the quick preset (about a minute on 2 cores)
 	$(PYTHON) -m pip install -q -e .
@@ -12,5 +12,5 @@ test:  ## set up, then run the whole test suite
 	$(PYTHON) -m ruff check .
 	MUJOCO_GL=$${MUJOCO_GL:-egl} $(PYTHON) -m pytest -q
 
-run5:  ## the paper's method 5 at the paper's sizes (about 1.5 hours on 2 cores)
+run5:  ## the paper's method 5 at the paper's sizes (about 48 minutes on 2 cores)
 	$(PYTHON) scripts/coevolve.py --method 5
