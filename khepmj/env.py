@@ -86,7 +86,6 @@ class KheperaEnv(dm_env.Environment):
         self._start = self._fixed_start or self._draw_start()
         self._noise_seed = (self._fixed_noise_seed if self._fixed_noise_seed is not None
                             else _draw_noise_seed(self._random))
-        self._sim._model_list(1)
         # the MLP weights are unused (the caller chooses the actions) but the batch carries them
         w_in = np.zeros((1, controller.N_INPUTS, controller.N_HIDDEN))
         w_out = np.zeros((1, controller.N_HIDDEN, controller.N_OUTPUTS))

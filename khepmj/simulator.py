@@ -1,6 +1,6 @@
-"""Closed-loop batched evaluation: many robots stepped in lockstep by mujoco.rollout.
+"""Closed-loop batched evaluation: many robots stepped in lockstep by mujoco.batch.
 
-One call of Rollout advances every active robot by one control step; between calls
+One Batch.step advances every active robot by one control step; between calls
 numpy reads the sensors and runs the MLP for the whole batch. A robot leaves the batch
 when it reaches the goal or runs out of steps, and stops costing time. On several
 cores, each core runs this loop on its own share of the jobs in a worker process.
@@ -11,9 +11,8 @@ seed, the MLP never mixes rows, rollouts are per-robot, no solver warm start).
 import os
 from dataclasses import dataclass, field
 
-import mujoco
 import numpy as np
-from mujoco import rollout as mj_rollout
+from mujoco import batch as mj_batch
 
 from khepmj import controller, motion, noise, sensors
 from khepmj.errors import KhepmjError
@@ -107,22 +106,13 @@ class BatchSimulator:
         self.goal_radius_mm = float(goal_radius_mm)
         self.noise = bool(noise)
         self.occlusion = bool(occlusion)
-        self._rollout = mj_rollout.Rollout(nthread=0)
-        self._datas = [mujoco.MjData(self.world.model)]
-        self._models = []  # one entry per batch row, as rollout's fast path wants
         self._workers = None
         if self.threads > 1:
             kwargs = dict(max_steps=self.max_steps, goal_radius_mm=self.goal_radius_mm,
                           noise=self.noise, occlusion=self.occlusion)
             self._workers = Workers(self.threads, str(self.world.arena_path), kwargs)
 
-    def _model_list(self, n: int) -> list:
-        if len(self._models) < n:
-            self._models = [self.world.model] * n
-        return self._models
-
     def close(self):
-        self._rollout.close()
         if self._workers is not None:
             self._workers.close()
 
@@ -161,7 +151,6 @@ class BatchSimulator:
         if n == 0:
             return out
         w_in, w_out = controller.split(genomes)
-        self._model_list(n)
         batch = LockstepBatch(self, w_in[jobs.genome], w_out[jobs.genome], jobs)
         paths = np.zeros((n, self.max_steps + 1, 3)) if trajectory else None
         if trajectory:
@@ -181,8 +170,11 @@ class BatchSimulator:
 
 
 class LockstepBatch:
-    """The robots still running, in lockstep; arrays are compacted as robots finish.
+    """The robots still running, in lockstep; robots that finish leave the active set.
 
+    The physics is a `mujoco.batch.Batch` (one simulation per job, stepped on this core):
+    a step of only the active simulations costs less than a `mujoco.rollout` call per
+    control step (which resets and reloads each robot), with bit-identical results.
     `readings` and `apply` are the two halves of a control step, for callers (such as
     khepmj.env) that choose the wheel speeds themselves; `advance` runs the MLP between.
     """
@@ -190,19 +182,32 @@ class LockstepBatch:
     def __init__(self, sim: BatchSimulator, w_in, w_out, jobs: Jobs):
         self.sim = sim
         self.world = sim.world
+        m = self.world.model
         self.index = np.arange(len(jobs))
         self.w_in, self.w_out = w_in, w_out
         self.keys = noise.job_keys(jobs.noise_seed)
-        self.state = self.world.initial_states(jobs.x_mm, jobs.y_mm, jobs.heading)
-        self.ranges = _initial_ranges(self.world, self.state)
-        nstep = motion.SUBSTEPS
-        self._state_buf = np.empty((len(jobs), nstep, self.world.nstate))
-        self._sens_buf = np.empty((len(jobs), nstep, self.world.model.nsensordata))
+        self._physics = mj_batch.Batch(m, nsim=len(jobs), nthread=1)
+        self._qpos, self._qvel = self._physics.bind("qpos"), self._physics.bind("qvel")
+        self._ctrl, self._sensordata = self._physics.bind("ctrl"), self._physics.bind("sensordata")
+        self._time = self._physics.bind("time")
+        start = self.world.initial_states(jobs.x_mm, jobs.y_mm, jobs.heading)
+        q = self.world.qpos_offset
+        self._qpos[:] = start[:, q:q + m.nq]
+        self._qvel[:] = start[:, q + m.nq:q + m.nq + m.nv]
+        self._physics.forward()  # the sensors at the start
+        self._ids = np.arange(len(jobs), dtype=np.int32)
+        self.ranges = self._sensordata[:, self.world.rangefinder_adr]
         self.pose()
 
+    @property
+    def state(self) -> np.ndarray:
+        """Full-physics states (A, nstate) of the active robots (time, qpos, qvel)."""
+        ids = self._ids
+        return np.concatenate([self._time[ids].reshape(len(ids), -1), self._qpos[ids], self._qvel[ids]], axis=1)
+
     def pose(self):
-        q = self.world.qpos_offset + self.world.base_qpos
-        s = self.state
+        q = self.world.base_qpos
+        s = self._qpos[self._ids]
         self.x = s[:, q] * 1000.0
         self.y = s[:, q + 1] * 1000.0
         w, qx, qy, qz = s[:, q + 3], s[:, q + 4], s[:, q + 5], s[:, q + 6]
@@ -231,7 +236,7 @@ class LockstepBatch:
     def compact(self, keep) -> bool:
         if not keep.any():
             return False
-        for name in ("index", "w_in", "w_out", "keys", "state", "ranges", "x", "y", "heading"):
+        for name in ("index", "_ids", "w_in", "w_out", "keys", "ranges", "x", "y", "heading"):
             setattr(self, name, getattr(self, name)[keep])
         return True
 
@@ -248,24 +253,8 @@ class LockstepBatch:
 
     def apply(self, wheel_speeds):
         """One control step of physics with these wheel speed targets (A, 2) in rad/s."""
-        sim = self.sim
-        a = len(self.index)
-        ctrl = np.repeat(np.asarray(wheel_speeds, float)[:, None, :], motion.SUBSTEPS, axis=1)
-        state_buf, sens_buf = self._state_buf[:a], self._sens_buf[:a]
-        sim._rollout.rollout(sim._models[:a], sim._datas, self.state, ctrl,
-                             nstep=motion.SUBSTEPS, skip_checks=True,
-                             state=state_buf, sensordata=sens_buf)
-        self.state = state_buf[:, -1].copy()
-        self.ranges = sens_buf[:, -1, self.world.rangefinder_adr]
+        self._ctrl[self._ids] = wheel_speeds
+        self._physics.step(self._ids, nstep=motion.SUBSTEPS)
+        # the sensors of the state the step started from, as mj_step (and rollout) record them
+        self.ranges = self._sensordata[self._ids][:, self.world.rangefinder_adr]
         self.pose()
-
-
-def _initial_ranges(world: World, states: np.ndarray) -> np.ndarray:
-    """Rangefinder distances (m) at the start states, before the first control step."""
-    data = mujoco.MjData(world.model)
-    out = np.empty((len(states), len(world.rangefinder_adr)))
-    for i, s in enumerate(states):
-        mujoco.mj_setState(world.model, data, s, world.state_spec)
-        mujoco.mj_forward(world.model, data)
-        out[i] = data.sensordata[world.rangefinder_adr]
-    return out

@@ -9,6 +9,8 @@ does not depend on which worker ran it.
 
 import multiprocessing
 import os
+import threading
+import time
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
@@ -19,10 +21,18 @@ _SIM = None  # the worker process's own simulator
 def _init(arena: str, kwargs: dict) -> None:
     global _SIM
     os.environ.setdefault("OMP_NUM_THREADS", "1")
+    threading.Thread(target=_exit_with_parent, args=(os.getppid(),), daemon=True).start()
     from khepmj.simulator import BatchSimulator
     from khepmj.world import World
 
     _SIM = BatchSimulator(World(arena), threads=1, **kwargs)
+
+
+def _exit_with_parent(parent: int) -> None:
+    # a parent killed outright (SIGKILL) never tells its workers to stop: notice it is gone
+    while os.getppid() == parent:
+        time.sleep(1.0)
+    os._exit(0)
 
 
 def _evaluate(genomes, jobs, trajectory):

@@ -10,7 +10,6 @@ from khepmj.simulator import BatchSimulator, Jobs, LockstepBatch
 def _drive(world, action, steps=40, start=(500.0, 500.0, 0.3)):
     sim = BatchSimulator(world, threads=1, noise=False)
     jobs = Jobs.make(0, *start, 0)
-    sim._model_list(1)
     w_in, w_out = controller.split(np.zeros((1, controller.GENOME_LENGTH)))
     batch = LockstepBatch(sim, w_in, w_out, jobs)
     poses, heights = [batch.pose_array()[0]], []

@@ -9,7 +9,6 @@ from khepmj.simulator import BatchSimulator, Jobs, LockstepBatch
 
 def _readings(world, x, y, heading, noisy=False, step=0):
     sim = BatchSimulator(world, threads=1, noise=noisy)
-    sim._model_list(len(np.atleast_1d(x)))
     jobs = Jobs.make(0, x, y, heading, np.arange(len(np.atleast_1d(x))))
     w_in, w_out = controller.split(np.zeros((1, controller.GENOME_LENGTH)))
     batch = LockstepBatch(sim, w_in[[0] * len(jobs)], w_out[[0] * len(jobs)], jobs)
@@ -78,7 +77,6 @@ def test_occlusion_is_a_switch(tmp_path):
     _, through, _ = _readings(world, np.array([805.5]), np.array([655.0]), heading, **args)
     assert through[0, 2] < 450, "faithful default: light passes through obstacles"
     sim = BatchSimulator(world, threads=1, noise=False, occlusion=True)
-    sim._model_list(1)
     w_in, w_out = controller.split(np.zeros((1, controller.GENOME_LENGTH)))
     batch = LockstepBatch(sim, w_in, w_out, Jobs.make(0, 805.5, 655.0, np.pi / 2, 0))
     _, shadowed, _ = batch.readings(0)
