@@ -52,7 +52,7 @@ def expected(workload, paper_world):
 
 @pytest.fixture(scope="module")
 def backend(local_ray):
-    with RayBackend(SETTINGS) as b:
+    with RayBackend(SETTINGS, chunks_per_actor=3) as b:  # several chunks per actor, for the kill tests
         yield b
 
 
@@ -66,7 +66,7 @@ def assert_same(a, b):
 def test_same_outcomes_as_local(backend, workload, expected):
     assert backend.num_actors == 2, "2 CPUs / 1 thread per actor"
     chunks = backend.chunks(len(workload[1]))
-    assert len(chunks) == 6 and sum(c.stop - c.start for c in chunks) == 200
+    assert len(chunks) == 6 and sorted(np.concatenate(chunks).tolist()) == list(range(200))
     assert_same(backend.evaluate(*workload), expected)
     genomes, jobs = workload
     part = backend.evaluate(genomes, jobs.take(slice(5, 9)))  # fewer jobs than chunks
