@@ -32,7 +32,7 @@ def grid_figure(world: World, result: dict, paths: list) -> Figure:
     """Start points coloured by success count (result from protocol.success_rate), paths on top."""
     figure = Figure(figsize=(6.4, 5.6), dpi=100)
     ax = figure.add_subplot()
-    _draw_arena(ax, world)
+    draw_arena(ax, world)
     points = np.asarray(result["points"])
     counts = np.asarray(result["per_point"])
     for p in paths:
@@ -55,7 +55,8 @@ def save_png(figure: Figure, path: Path) -> None:
     FigureCanvasAgg(figure).print_png(str(path))
 
 
-def _draw_arena(ax, world: World) -> None:
+def draw_arena(ax, world: World) -> None:
+    """Obstacles, walls and lamps (with their 250 mm light range) from above, in mm."""
     fp = world.footprints
     for centre, half, yaw in zip(fp.box_centre, fp.box_half, fp.box_yaw):
         corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * half

@@ -7,28 +7,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib import patches  # noqa: E402
 
+from khepmj.pictures import draw_arena  # noqa: E402
 from khepmj.world import World  # noqa: E402
-
-
-def draw_arena(ax, world: World) -> None:
-    """Obstacles, walls and lamps from above, in mm."""
-    fp = world.footprints
-    for c, h, yaw in zip(fp.box_centre, fp.box_half, fp.box_yaw):
-        corner = c - np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]]) @ h
-        ax.add_patch(patches.Rectangle(corner, 2 * h[0], 2 * h[1], angle=np.rad2deg(yaw),
-                                       color="#8b6a4f"))
-    for c, r in zip(fp.disc_centre, fp.disc_radius):
-        ax.add_patch(patches.Circle(c, r, color="#8b6a4f"))
-    for i, lamp in enumerate(world.lamps_mm):
-        ax.add_patch(patches.Circle(lamp, 250, fill=False, ls="--", color="#d4a000", lw=0.8))
-        ax.plot(*lamp, marker="*", ms=16 if i == 0 else 10, color="#f0c000", mec="k")
-    ax.set_xlim(-25, 1025)
-    ax.set_ylim(-25, 1025)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
 
 
 def evolution_curve(log: list[dict], path: Path, title: str = "") -> None:
