@@ -83,15 +83,15 @@ class RunDir:
 
     def save(self, state: State, gen: Generation) -> None:
         """After a generation: log row, patterns, best controller, then the checkpoint."""
-        self._append(LOG, [[_fmt(gen.row[c]) for c in LOG_COLUMNS]], state.generation - 1)
+        self._append(LOG, [[_fmt(gen.row[c]) for c in LOG_COLUMNS]])
         rows = [[gen.row["generation"], i, _fmt(p[0]), _fmt(p[1]), _fmt(p[2]), _fmt(d)]
                 for i, (p, d) in enumerate(zip(gen.patterns, gen.difficulty_sum))]
-        self._append(PATTERNS, rows, None)
+        self._append(PATTERNS, rows)
         atomic_write(self.path / BEST, _npz_bytes({"genome": state.best, "fitness": state.best_fitness,
                                                    "generation": state.generation - 1}))
         atomic_write(self.path / CHECKPOINT, _npz_bytes(state.arrays()))
 
-    def _append(self, name, rows, generation):
+    def _append(self, name, rows):
         # rewrite whole: the file stays valid at every instant
         path = self.path / name
         text = path.read_text()

@@ -256,5 +256,5 @@ class LockstepBatch:
         self._ctrl[self._ids] = wheel_speeds
         self._physics.step(self._ids, nstep=motion.SUBSTEPS)
         # the sensors of the state the step started from, as mj_step (and rollout) record them
-        self.ranges = self._sensordata[self._ids][:, self.world.rangefinder_adr]
+        self.ranges = self._sensordata[np.ix_(self._ids, self.world.rangefinder_adr)]
         self.pose()

@@ -151,14 +151,9 @@ class World:
 
     def nearest_free(self, x_mm: float, y_mm: float) -> np.ndarray:
         """The free grid cell centre nearest to a point (ties broken by cell order)."""
-        cells = self._free_cells_cached()
+        cells = self._free_cells
         d = np.hypot(cells[:, 0] - x_mm, cells[:, 1] - y_mm)
         return cells[int(np.argmin(d))]
-
-    def _free_cells_cached(self) -> np.ndarray:
-        if not hasattr(self, "_free_cells"):
-            self._free_cells = self.free_cells()
-        return self._free_cells
 
     def sample_free(self, rng: np.random.Generator, n: int) -> np.ndarray:
         """n free positions (mm), uniform over free space (rejection sampling)."""
@@ -171,8 +166,8 @@ class World:
         return out[:n]
 
     def _check_free_space(self):
-        cells = self._free_cells_cached()
-        if len(cells) == 0:
+        self._free_cells = self.free_cells()
+        if len(self._free_cells) == 0:
             raise KhepmjError(
                 f"arena file {self.arena_path}: no free space for a {2 * ROBOT_RADIUS_MM:g} mm robot "
                 "inside the walls"
@@ -236,6 +231,8 @@ def _root_is(m, body: int, root: int) -> bool:
 
 def _footprints(m, robot_bodies, arena_path) -> Footprints:
     boxes, discs = [], []
+    data = mujoco.MjData(m)
+    mujoco.mj_kinematics(m, data)  # the static geoms' world poses
     for g in range(m.ngeom):
         if int(m.geom_bodyid[g]) in robot_bodies or m.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE:
             continue
@@ -243,8 +240,9 @@ def _footprints(m, robot_bodies, arena_path) -> Footprints:
             continue  # purely visual
         name = m.geom(g).name or f"geom {g}"
         kind = int(m.geom_type[g])
-        pos = _geom_world_pos(m, g)
-        zaxis, yaw = _geom_world_axes(m, g)
+        pos = data.geom_xpos[g][:2].copy()
+        mat = data.geom_xmat[g].reshape(3, 3)
+        zaxis, yaw = mat[:, 2], float(np.arctan2(mat[1, 0], mat[0, 0]))
         if kind == mujoco.mjtGeom.mjGEOM_SPHERE:
             discs.append((pos, m.geom_size[g][0], name))
             continue
@@ -271,19 +269,6 @@ def _footprints(m, robot_bodies, arena_path) -> Footprints:
         disc_radius=np.array([d[1] for d in discs], dtype=float) * mm,
         disc_names=tuple(d[2] for d in discs),
     )
-
-
-def _geom_world_pos(m, g) -> np.ndarray:
-    data = mujoco.MjData(m)
-    mujoco.mj_kinematics(m, data)
-    return data.geom_xpos[g][:2].copy()
-
-
-def _geom_world_axes(m, g):
-    data = mujoco.MjData(m)
-    mujoco.mj_kinematics(m, data)
-    mat = data.geom_xmat[g].reshape(3, 3)
-    return mat[:, 2], float(np.arctan2(mat[1, 0], mat[0, 0]))
 
 
 def _enclosed_cells(fp: Footprints, arena_path):
