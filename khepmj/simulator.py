@@ -1,11 +1,14 @@
-"""Closed-loop batched evaluation: many robots stepped in lockstep by mujoco.batch.
+"""Closed-loop batched evaluation: many robots, each stopped at the goal or at max_steps.
 
-One Batch.step advances every active robot by one control step; between calls
-numpy reads the sensors and runs the MLP for the whole batch. A robot leaves the batch
-when it reaches the goal or runs out of steps, and stops costing time. On several
-cores, each core runs this loop on its own share of the jobs in a worker process.
-A job's result depends only on the job and the world (noise is keyed by the job's
-seed, the MLP never mixes rows, rollouts are per-robot, no solver warm start).
+Two loops give the same answers. The native loop (khepmj/closed_loop.c, built by
+khepmj.native) runs each robot's whole episode in C, sensors and MLP included, on
+MuJoCo's thread pool: no Python between control steps. The numpy loop, used where
+no C compiler is found, with the occlusion switch, and by khepmj.env, steps all robots
+in lockstep with one `mujoco.batch.Batch` call per control step and reads the sensors
+and runs the MLP for the whole batch in numpy between calls, on one worker process per
+core. A robot leaves the batch when it reaches the goal or runs out of steps, and stops
+costing time. A job's result depends only on the job and the world (noise is keyed by
+the job's seed, the MLP never mixes rows, each simulation is its own, no solver warm start).
 """
 
 import os
@@ -15,12 +18,14 @@ import numpy as np
 from mujoco import batch as mj_batch
 
 from khepmj import controller, motion, noise, sensors
+from khepmj import native as native_lib
 from khepmj.errors import KhepmjError
 from khepmj.fitness import MAX_STEPS, fitness
 from khepmj.workers import Workers
 from khepmj.world import World
 
 SHARD_MIN_JOBS = 8    # below this many jobs per core a batch stays in this process
+NATIVE_CHUNK_JOBS = 256  # jobs per core in one native call: Ctrl-C is seen between calls
 GOAL_RADIUS_MM = 50.0  # centre of the robot within 50 mm of the lamp: the 55 mm robot touches its 34 mm base
 
 
@@ -93,24 +98,35 @@ class Outcomes:
 class BatchSimulator:
     """Evaluate controllers in a world, B jobs at a time, on `threads` cores.
 
-    With more than one core, a batch is cut into contiguous shards, a few per core, run by
-    worker processes (khepmj.workers); a small batch, or threads=1, runs in this process.
+    native: run the C loop (None: when it builds; False: always the numpy loop). The
+    numpy loop cuts a batch into one shard per core, run by worker processes
+    (khepmj.workers); a small batch, or threads=1, runs in this process.
     """
 
     def __init__(self, world: World | None = None, threads: int | None = None,
                  max_steps: int = MAX_STEPS, goal_radius_mm: float = GOAL_RADIUS_MM,
-                 noise: bool = True, occlusion: bool = False):
+                 noise: bool = True, occlusion: bool = False, native: bool | None = None):
         self.world = world if world is not None else World()
         self.threads = int(threads or os.cpu_count() or 1)
         self.max_steps = int(max_steps)
         self.goal_radius_mm = float(goal_radius_mm)
         self.noise = bool(noise)
         self.occlusion = bool(occlusion)
+        # the C loop has no occlusion rays (khepmj.geometry's segments stay in numpy)
+        self._native = native_lib.load() if native is not False and not self.occlusion else None
+        if native and self._native is None:
+            raise KhepmjError("the native closed loop is not available here (see the line above) "
+                              "or not with occlusion")
         self._workers = None
-        if self.threads > 1:
+        if self.threads > 1 and self._native is None:
             kwargs = dict(max_steps=self.max_steps, goal_radius_mm=self.goal_radius_mm,
-                          noise=self.noise, occlusion=self.occlusion)
+                          noise=self.noise, occlusion=self.occlusion, native=False)
             self._workers = Workers(self.threads, str(self.world.arena_path), kwargs)
+
+    @property
+    def loop(self) -> str:
+        """Which closed loop runs: 'native' or 'numpy'."""
+        return "native" if self._native is not None else "numpy"
 
     def close(self):
         if self._workers is not None:
@@ -135,6 +151,10 @@ class BatchSimulator:
         genomes = controller.check_genomes(genomes)
         self.check_jobs(genomes, jobs)
         n = len(jobs)
+        if self._native is not None:
+            chunk = NATIVE_CHUNK_JOBS * self.threads
+            return Outcomes.concatenate([self._evaluate_native(genomes, jobs.take(slice(k, k + chunk)), trajectory)
+                                         for k in range(0, max(n, 1), chunk)])
         if self._workers is None or n < SHARD_MIN_JOBS * self.threads:
             return self._evaluate_here(genomes, jobs, trajectory)
         # one big shard per core (numpy's cost per step is mostly fixed, so big batches
@@ -142,6 +162,30 @@ class BatchSimulator:
         rows = [np.arange(k, n, self.threads) for k in range(self.threads)]
         parts = self._workers.map(genomes, [jobs.take(r) for r in rows], trajectory)
         return Outcomes.concatenate(parts).take(np.argsort(np.concatenate(rows), kind="stable"))
+
+    def _evaluate_native(self, genomes: np.ndarray, jobs: Jobs, trajectory: bool) -> Outcomes:
+        """Whole episodes in C on MuJoCo's thread pool (khepmj.native)."""
+        n = len(jobs)
+        out = Outcomes(np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=bool),
+                       self.max_steps, [None] * n if trajectory else None)
+        if n == 0:
+            return out
+        m, q = self.world.model, self.world.qpos_offset
+        qpos0 = self.world.initial_states(jobs.x_mm, jobs.y_mm, jobs.heading)[:, q:q + m.nq]
+        try:
+            steps, final_m, paths = native_lib.run_episodes(
+                self._native, self.world, genomes, jobs.genome, noise.job_keys(jobs.noise_seed), qpos0,
+                self.max_steps, self.goal_radius_mm, self.noise, self.threads, trajectory)
+        except RuntimeError as exc:
+            raise KhepmjError(str(exc)) from None
+        # distances and headings in numpy, exactly as the numpy loop computes them
+        out.final_distance_mm[:] = distance_to(self.world.goal_mm, final_m[:, 0] * 1000.0, final_m[:, 1] * 1000.0)
+        out.steps[:] = steps
+        out.reached[:] = out.final_distance_mm < self.goal_radius_mm
+        if trajectory:
+            for i in range(n):
+                out.trajectories[i] = np.stack(poses(paths[i, :steps[i] + 1], 0), -1)
+        return out
 
     def _evaluate_here(self, genomes: np.ndarray, jobs: Jobs, trajectory: bool) -> Outcomes:
         """The lockstep loop on this process's one core."""
@@ -206,19 +250,13 @@ class LockstepBatch:
         return np.concatenate([self._time[ids].reshape(len(ids), -1), self._qpos[ids], self._qvel[ids]], axis=1)
 
     def pose(self):
-        q = self.world.base_qpos
-        s = self._qpos[self._ids]
-        self.x = s[:, q] * 1000.0
-        self.y = s[:, q + 1] * 1000.0
-        w, qx, qy, qz = s[:, q + 3], s[:, q + 4], s[:, q + 5], s[:, q + 6]
-        self.heading = np.arctan2(2.0 * (w * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
+        self.x, self.y, self.heading = poses(self._qpos[self._ids], self.world.base_qpos)
 
     def pose_array(self):
         return np.stack([self.x, self.y, self.heading], -1)
 
     def distance(self):
-        goal = self.world.goal_mm
-        return np.hypot(self.x - goal[0], self.y - goal[1])
+        return distance_to(self.world.goal_mm, self.x, self.y)
 
     def finished(self, step, goal_radius, max_steps):
         self.dist = self.distance()
@@ -258,3 +296,15 @@ class LockstepBatch:
         # the sensors of the state the step started from, as mj_step (and rollout) record them
         self.ranges = self._sensordata[np.ix_(self._ids, self.world.rangefinder_adr)]
         self.pose()
+
+
+def poses(qpos: np.ndarray, q: int):
+    """x mm, y mm, heading rad of robots whose free joint starts at column q of qpos rows."""
+    x = qpos[:, q] * 1000.0
+    y = qpos[:, q + 1] * 1000.0
+    w, qx, qy, qz = qpos[:, q + 3], qpos[:, q + 4], qpos[:, q + 5], qpos[:, q + 6]
+    return x, y, np.arctan2(2.0 * (w * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
+
+
+def distance_to(goal_mm, x_mm, y_mm) -> np.ndarray:
+    return np.hypot(x_mm - goal_mm[0], y_mm - goal_mm[1])

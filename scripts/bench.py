@@ -30,7 +30,8 @@ def _jobs(world, n, seed=0):
 
 
 def record_controls(world, genomes, jobs, steps):
-    """Each control step's wheel commands (B, 2) as the evaluator chooses them (one core)."""
+    """Each control step's wheel commands (B, 2) as the evaluator chooses them (the numpy loop, which
+    chooses the same as the native one: tests/test_simulator.py)."""
     from khepmj import simulator
 
     record, apply = [], simulator.LockstepBatch.apply
@@ -41,7 +42,7 @@ def record_controls(world, genomes, jobs, steps):
 
     simulator.LockstepBatch.apply = spy
     try:
-        with simulator.BatchSimulator(world, threads=1, max_steps=steps, goal_radius_mm=1e-9) as sim:
+        with simulator.BatchSimulator(world, threads=1, max_steps=steps, goal_radius_mm=1e-9, native=False) as sim:
             sim.evaluate(genomes, jobs)
     finally:
         simulator.LockstepBatch.apply = apply
@@ -115,18 +116,21 @@ def evaluator_bench(args):
     world = World(args.arena)
     threads = args.threads or os.cpu_count()
     genomes, jobs = _jobs(world, args.batch)
-    reps = {"closed": [], "closed1": [], "open": []}
+    reps = {"closed": [], "closed1": [], "open": [], "numpy": []}
     from khepmj.simulator import BatchSimulator
 
     # the goal radius is ~0 so every robot runs all its steps: the same work as the open loop
     controls = record_controls(world, genomes, jobs, args.steps)
-    sims = {t: BatchSimulator(world, threads=t, max_steps=args.steps, goal_radius_mm=1e-9)
-            for t in (threads, 1)}
-    sims[threads].evaluate(genomes, jobs.take(slice(0, 200)))  # start the worker processes
+    kw = dict(max_steps=args.steps, goal_radius_mm=1e-9)
+    sims = {"closed": BatchSimulator(world, threads=threads, **kw), "closed1": BatchSimulator(world, threads=1, **kw),
+            "numpy": BatchSimulator(world, threads=threads, native=False, **kw)}
+    sims["numpy"].evaluate(genomes, jobs.take(slice(0, 200)))  # start its worker processes
     for _ in range(args.repeats):  # interleaved, so machine noise hits all alike
-        reps["closed"].append(closed_loop(sims[threads], genomes, jobs))
+        reps["closed"].append(closed_loop(sims["closed"], genomes, jobs))
         reps["open"].append(open_loop(world, jobs, threads, controls))
-        reps["closed1"].append(closed_loop(sims[1], genomes, jobs))
+        reps["closed1"].append(closed_loop(sims["closed1"], genomes, jobs))
+        reps["numpy"].append(closed_loop(sims["numpy"], genomes, jobs))
+    loop = sims["closed"].loop
     for sim in sims.values():
         sim.close()
     small = jobs.take(slice(0, 4))
@@ -140,15 +144,20 @@ def evaluator_bench(args):
         "speedup_vs_naive": med["closed"] / naive_rate,
         "closed_loop_1_thread_control_steps_per_s": med["closed1"],
         "thread_scaling": med["closed"] / med["closed1"],
+        "loop": loop,
+        "numpy_loop_control_steps_per_s": med["numpy"],
+        "numpy_loop_ratio_to_open_loop": med["numpy"] / med["open"],
         "threads": threads, "batch": args.batch, "steps_per_job": args.steps, "repeats": args.repeats,
         "arena": world.arena_path.name, "mujoco_version": mujoco.__version__,
         "python": platform.python_version(),
     }
     print(f"{'what':44s} {'control steps/s':>16s}")
     for k in ("closed_loop_control_steps_per_s", "open_loop_control_steps_per_s",
-              "closed_loop_1_thread_control_steps_per_s", "naive_control_steps_per_s"):
+              "closed_loop_1_thread_control_steps_per_s", "numpy_loop_control_steps_per_s",
+              "naive_control_steps_per_s"):
         print(f"{k:44s} {res[k]:16,.0f}")
-    for k in ("ratio_to_open_loop", "speedup_vs_naive", "thread_scaling"):
+    print(f"{'loop':44s} {loop:>16s}")
+    for k in ("ratio_to_open_loop", "speedup_vs_naive", "thread_scaling", "numpy_loop_ratio_to_open_loop"):
         print(f"{k:44s} {res[k]:16.2f}")
     return res
 

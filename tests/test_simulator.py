@@ -14,14 +14,16 @@ def _jobs(world, rng, n):
                      rng.integers(0, 2**62, n))
 
 
-def test_same_job_alone_in_batch_and_threads(paper_world, rng):
+@pytest.mark.parametrize("native", [None, False], ids=["native-loop", "numpy-loop"])
+def test_same_job_alone_in_batch_and_threads(paper_world, rng, native):
     genomes = rng.normal(0, 1, (50, GENOME_LENGTH))
     jobs = _jobs(paper_world, rng, 500)
-    big2 = BatchSimulator(paper_world, threads=2, max_steps=150).evaluate(genomes, jobs, trajectory=True)
-    big1 = BatchSimulator(paper_world, threads=1, max_steps=150).evaluate(genomes, jobs)
+    kw = dict(max_steps=150, native=native)
+    big2 = BatchSimulator(paper_world, threads=2, **kw).evaluate(genomes, jobs, trajectory=True)
+    big1 = BatchSimulator(paper_world, threads=1, **kw).evaluate(genomes, jobs)
     np.testing.assert_array_equal(big2.final_distance_mm, big1.final_distance_mm)
     np.testing.assert_array_equal(big2.steps, big1.steps)
-    alone = BatchSimulator(paper_world, threads=1, max_steps=150)
+    alone = BatchSimulator(paper_world, threads=1, **kw)
     for i in (0, 137, 499):
         one = alone.evaluate(genomes, jobs.take([i]), trajectory=True)
         assert one.final_distance_mm[0] == big2.final_distance_mm[i]
@@ -76,3 +78,52 @@ def test_rollout_cut_anywhere_equals_one_rollout(paper_world, rng):
             part, _ = r.rollout([m] * 20, datas, s, ctrl[:, k:k + 1])
             s = part[:, -1].copy()
     np.testing.assert_array_equal(s, whole[:, -1])
+
+
+def _lamp_jobs(world, rng, n):
+    """Starts within the light range of a lamp, so that light sensors, the goal and walls all play."""
+    lamps = world.lamps_mm
+    pick = lamps[rng.integers(0, len(lamps), 4 * n)]
+    angle, radius = rng.uniform(-np.pi, np.pi, 4 * n), rng.uniform(60, 400, 4 * n)
+    x, y = pick[:, 0] + radius * np.cos(angle), pick[:, 1] + radius * np.sin(angle)
+    free = world.is_free(x, y)
+    x, y = x[free][:n], y[free][:n]
+    return Jobs.make(np.arange(len(x)) % 40, x, y, rng.uniform(-np.pi, np.pi, len(x)), rng.integers(0, 2**62, len(x)))
+
+
+@pytest.mark.parametrize("arena,noise", [("paper", True), ("paper", False), ("ks-lamp", True)])
+def test_native_loop_is_the_numpy_loop(arena, noise, rng):
+    """The C loop and the numpy loop give the same outcomes and paths, bit for bit."""
+    from khepmj.world import World
+
+    world = World(arena)
+    genomes = rng.normal(0, 1, (40, GENOME_LENGTH))
+    genomes[:20, -34:] += 1.5  # output weights biased to 'forward': many reach the goal
+    jobs = _lamp_jobs(world, rng, 160)
+    kw = dict(threads=2, max_steps=300, noise=noise)
+    c_loop = BatchSimulator(world, native=True, **kw)
+    numpy_loop = BatchSimulator(world, native=False, **kw)
+    assert (c_loop.loop, numpy_loop.loop) == ("native", "numpy")
+    a = c_loop.evaluate(genomes, jobs, trajectory=True)
+    b = numpy_loop.evaluate(genomes, jobs, trajectory=True)
+    numpy_loop.close()
+    np.testing.assert_array_equal(a.steps, b.steps)
+    np.testing.assert_array_equal(a.final_distance_mm, b.final_distance_mm)
+    np.testing.assert_array_equal(a.reached, b.reached)
+    for ta, tb in zip(a.trajectories, b.trajectories):
+        np.testing.assert_array_equal(ta, tb)
+    assert 5 < a.reached.sum() < len(jobs) - 5, "the batch mixes robots that reach the lamp and robots that do not"
+
+
+def test_without_a_compiler_the_numpy_loop_runs(paper_world, monkeypatch, capfd):
+    from khepmj import native
+
+    monkeypatch.setattr(native, "_loaded", None)
+    monkeypatch.setattr(native, "_warned", False)
+    monkeypatch.setattr(native, "_compiler", lambda: None)
+    sim = BatchSimulator(paper_world, threads=1, max_steps=20)
+    assert sim.loop == "numpy"
+    assert "numpy loop" in capfd.readouterr().err
+    assert sim.evaluate(np.zeros((1, GENOME_LENGTH)), Jobs.make(0, 500, 500, 0, 0)).steps[0] == 20
+    with pytest.raises(KhepmjError, match="native closed loop is not available"):
+        BatchSimulator(paper_world, threads=1, native=True)

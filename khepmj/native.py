@@ -1,0 +1,161 @@
+"""The evaluator's closed loop in C (khepmj/closed_loop.c), built on first use.
+
+Between two control steps the numpy lockstep loop costs about a fifth of a physics
+step per robot; written per robot in C and run by MuJoCo's own thread pool
+(`mjb_apply`), whole episodes go by with no Python between steps. The source is
+compiled against the installed MuJoCo's headers and library with the system C
+compiler ($CC, else cc, gcc or clang) and cached under $XDG_CACHE_HOME/khepmj, keyed
+by the source, MuJoCo's version and the flags. Where no compiler works, `load()`
+returns None and the evaluator keeps its numpy loop (KHEPMJ_NATIVE=0 forces that).
+"""
+
+import ctypes
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from khepmj import motion, sensors
+
+SOURCE = Path(__file__).with_name("closed_loop.c")
+# no -march=native and no contraction into fused multiply-adds: the same arithmetic as numpy's
+FLAGS = ["-O2", "-shared", "-fPIC", "-std=c99", "-D_DEFAULT_SOURCE", "-ffp-contract=off", "-fno-fast-math"]
+
+_loaded = None  # the library, False once building failed in this process
+_warned = False
+
+
+class Episodes(ctypes.Structure):
+    """Mirror of the C struct Episodes (field for field, same order)."""
+
+    _fields_ = [
+        ("base_qpos", ctypes.c_int), ("substeps", ctypes.c_int), ("nlamp", ctypes.c_int),
+        ("range_adr", ctypes.c_int * 8),
+        ("sensor_pos_mm", (ctypes.c_double * 2) * 8), ("sensor_angle", ctypes.c_double * 8),
+        ("lamps_mm", ctypes.POINTER(ctypes.c_double)), ("goal_mm", ctypes.c_double * 2),
+        ("ir_curve_mm", ctypes.c_double * 8), ("ir_curve_counts", ctypes.c_double * 8),
+        ("ir_range_mm", ctypes.c_double), ("ir_max", ctypes.c_double), ("ir_dark_levels", ctypes.c_double),
+        ("light_dark", ctypes.c_double), ("light_min", ctypes.c_double), ("light_range_mm", ctypes.c_double),
+        ("light_half_angle", ctypes.c_double), ("light_depth", ctypes.c_double),
+        ("sensor_reach_mm", ctypes.c_double), ("wheel_speed", ctypes.c_double),
+        ("max_steps", ctypes.c_int), ("noisy", ctypes.c_int), ("goal_radius_mm", ctypes.c_double),
+        ("genomes", ctypes.POINTER(ctypes.c_double)), ("genome", ctypes.POINTER(ctypes.c_int64)),
+        ("key", ctypes.POINTER(ctypes.c_uint64)), ("qpos0", ctypes.POINTER(ctypes.c_double)),
+        ("nq", ctypes.c_int),
+        ("steps", ctypes.POINTER(ctypes.c_int64)), ("final_xy_m", ctypes.POINTER(ctypes.c_double)),
+        ("path", ctypes.POINTER(ctypes.c_double)),
+    ]
+
+
+def _mujoco_files():
+    root = Path(mujoco.__file__).parent
+    libs = sorted(root.glob("libmujoco.so*")) + sorted(root.glob("libmujoco*.dylib"))
+    return root / "include", (libs[0] if libs else None)
+
+
+def _compiler():
+    for name in (os.environ.get("CC"), "cc", "gcc", "clang"):
+        if name and shutil.which(name):
+            return shutil.which(name)
+    return None
+
+
+def _cache_dir() -> Path:
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "khepmj"
+
+
+def build() -> Path:
+    """The compiled library's path, compiling it if the cache lacks it; raises RuntimeError."""
+    include, lib = _mujoco_files()
+    cc = _compiler()
+    if cc is None or lib is None or not (include / "mujoco" / "mjbatch.h").exists():
+        raise RuntimeError("no C compiler (set CC) or no MuJoCo headers to build khepmj's closed loop")
+    key = hashlib.sha256(SOURCE.read_bytes() + mujoco.__version__.encode() + " ".join(FLAGS).encode()
+                         + cc.encode() + sys.platform.encode()).hexdigest()[:16]
+    target = _cache_dir() / f"closed_loop-{key}.so"
+    if target.exists():
+        return target
+    target.parent.mkdir(parents=True, exist_ok=True)
+    # compile beside the target, then rename: several processes may build at once
+    fd, tmp = tempfile.mkstemp(suffix=".so", dir=target.parent)
+    os.close(fd)
+    cmd = [cc, *FLAGS, "-I", str(include), "-o", tmp, str(SOURCE), str(lib), f"-Wl,-rpath,{lib.parent}", "-lm"]
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode != 0:
+        os.unlink(tmp)
+        raise RuntimeError(f"{Path(cc).name} could not build {SOURCE.name}: "
+                           f"{(done.stderr.strip().splitlines() or ['?'])[0]}")
+    os.replace(tmp, target)
+    return target
+
+
+def load():
+    """The closed-loop library, or None (no compiler, or KHEPMJ_NATIVE=0): then numpy's loop runs."""
+    global _loaded, _warned
+    if os.environ.get("KHEPMJ_NATIVE", "1") == "0":
+        return None
+    if _loaded is None:
+        try:
+            lib = ctypes.CDLL(str(build()))
+            lib.khepmj_episodes.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int,
+                                            ctypes.POINTER(Episodes), ctypes.c_char_p, ctypes.c_int]
+            lib.khepmj_episodes.restype = ctypes.c_int
+            _loaded = lib
+        except (RuntimeError, OSError) as exc:
+            _loaded = False
+            if not _warned:
+                print(f"khepmj: {exc}; the evaluator runs its numpy loop (slower, same model)", file=sys.stderr)
+                _warned = True
+    return _loaded or None
+
+
+def _ptr(a: np.ndarray, ctype):
+    return a.ctypes.data_as(ctypes.POINTER(ctype))
+
+
+def run_episodes(lib, world, genomes: np.ndarray, genome: np.ndarray, keys: np.ndarray, qpos0: np.ndarray,
+                 max_steps: int, goal_radius_mm: float, noisy: bool, threads: int, trajectory: bool):
+    """(steps (n,), final x, y in m (n, 2), free-joint qpos per step (n, max_steps + 1, 7) or None)."""
+    n = len(genome)
+    m = world.model
+    arrays = dict(genomes=np.ascontiguousarray(genomes, dtype=np.float64),
+                  genome=np.ascontiguousarray(genome, dtype=np.int64),
+                  key=np.ascontiguousarray(keys, dtype=np.uint64),
+                  qpos0=np.ascontiguousarray(qpos0, dtype=np.float64),
+                  lamps=np.ascontiguousarray(world.lamps_mm, dtype=np.float64))
+    steps = np.zeros(n, dtype=np.int64)
+    final = np.zeros((n, 2))
+    path = np.zeros((n, max_steps + 1, 7)) if trajectory else None
+    e = Episodes()
+    e.base_qpos, e.substeps, e.nlamp = world.base_qpos, motion.SUBSTEPS, len(world.lamps_mm)
+    e.range_adr[:] = [int(a) for a in world.rangefinder_adr]
+    for k in range(8):
+        e.sensor_pos_mm[k][:] = [float(v) for v in world.sensor_pos_mm[k]]
+    e.sensor_angle[:] = [float(v) for v in world.sensor_angle]
+    e.lamps_mm = _ptr(arrays["lamps"], ctypes.c_double)
+    e.goal_mm[:] = [float(v) for v in world.goal_mm]
+    e.ir_curve_mm[:] = sensors.IR_CURVE_MM.tolist()
+    e.ir_curve_counts[:] = sensors.IR_CURVE_COUNTS.tolist()
+    e.ir_range_mm, e.ir_max, e.ir_dark_levels = sensors.IR_RANGE_MM, sensors.IR_MAX, sensors.IR_DARK_MAX + 1
+    e.light_dark, e.light_min, e.light_range_mm = sensors.LIGHT_DARK, sensors.LIGHT_MIN, sensors.LIGHT_RANGE_MM
+    e.light_half_angle, e.light_depth = float(sensors.LIGHT_HALF_ANGLE), sensors.LIGHT_DEPTH
+    e.sensor_reach_mm, e.wheel_speed = sensors.SENSOR_REACH_MM, motion.WHEEL_SPEED_RAD_S
+    e.max_steps, e.noisy, e.goal_radius_mm = int(max_steps), int(bool(noisy)), float(goal_radius_mm)
+    e.genomes = _ptr(arrays["genomes"], ctypes.c_double)
+    e.genome = _ptr(arrays["genome"], ctypes.c_int64)
+    e.key = _ptr(arrays["key"], ctypes.c_uint64)
+    e.qpos0, e.nq = _ptr(arrays["qpos0"], ctypes.c_double), m.nq
+    e.steps, e.final_xy_m = _ptr(steps, ctypes.c_int64), _ptr(final, ctypes.c_double)
+    e.path = _ptr(path, ctypes.c_double) if trajectory else None
+    error = ctypes.create_string_buffer(1000)
+    failed = lib.khepmj_episodes(m._address, n, int(threads), ctypes.byref(e), error, len(error))
+    if failed:
+        raise RuntimeError(f"the closed loop failed in {failed} simulation(s): {error.value.decode(errors='replace')}")
+    return steps, final, path
