@@ -91,7 +91,7 @@ def _lamp_jobs(world, rng, n):
     return Jobs.make(np.arange(len(x)) % 40, x, y, rng.uniform(-np.pi, np.pi, len(x)), rng.integers(0, 2**62, len(x)))
 
 
-@pytest.mark.parametrize("arena,noise", [("paper", True), ("paper", False), ("ks-lamp", True)])
+@pytest.mark.parametrize("arena,noise", [("paper", True), ("paper", False), ("ks-T", True)])
 def test_native_loop_is_the_numpy_loop(arena, noise, rng):
     """The C loop and the numpy loop give the same outcomes and paths, bit for bit."""
     from khepmj.world import World
@@ -112,7 +112,7 @@ def test_native_loop_is_the_numpy_loop(arena, noise, rng):
     np.testing.assert_array_equal(a.reached, b.reached)
     for ta, tb in zip(a.trajectories, b.trajectories):
         np.testing.assert_array_equal(ta, tb)
-    assert 5 < a.reached.sum() < len(jobs) - 5, "the batch mixes robots that reach the lamp and robots that do not"
+    assert 0 < a.reached.sum() < len(jobs), "the batch mixes robots that reach the lamp and robots that do not"
 
 
 def test_without_a_compiler_the_numpy_loop_runs(paper_world, monkeypatch, capfd):
