@@ -5,6 +5,8 @@ a curve shaped like that simulator's three-ray sum for a wall square to the sens
 (1023 touching, falling monotonically to 0 at 60 mm). Ambient light: 500 in the
 dark, minus cos(1.5 * angle) * (250 - d) / 250 * 450 for every lamp within 250 mm
 and 60 degrees of the sensor axis, clamped at 50. Noise as in that simulator.
+The evaluator's native loop (khepmj/closed_loop.c) mirrors this module: change both
+(tests/test_simulator.py checks that both give the same outcomes and paths, bit for bit).
 """
 
 import numpy as np
