@@ -78,6 +78,12 @@ class World:
             raise KhepmjError(f"arena file {self.arena_path}: the robot must stand free on the floor, "
                               "not inside a body of the arena")
         self.base_qpos = int(m.jnt_qposadr[base])
+        # both closed loops write the controls as (left, right) = ctrl[0], ctrl[1]
+        motors = [m.actuator(i).name for i in range(m.nu)]
+        if motors != [ROBOT_PREFIX + "motor_left", ROBOT_PREFIX + "motor_right"]:
+            extra = ", ".join(n for n in motors if not n.startswith(ROBOT_PREFIX)) or "?"
+            raise KhepmjError(f"arena file {self.arena_path}: has actuators of its own ({extra}); "
+                              "an arena holds none, the robot's two wheel motors are the only ones")
         self.base_dof = int(m.jnt_dofadr[base])
         self.state_spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
         self.nstate = mujoco.mj_stateSize(m, self.state_spec)

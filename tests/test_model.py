@@ -75,6 +75,12 @@ def test_bad_arenas_are_refused_clearly(tmp_path):
         World(_write(tmp_path, open_side))
     with pytest.raises(KhepmjError, match="not found"):
         World(tmp_path / "missing.xml")
+    door = f"<mujoco><worldbody>{WALLS}<geom name='wall_east' type='box' pos='1.01 0.5 0.03' " \
+           "size='0.01 0.52 0.03'/><site name='lamp' pos='0.8 0.8 0.03'/><body name='door' pos='0.5 0.5 0.02'>" \
+           "<joint name='hinge' type='hinge'/><geom type='box' size='0.05 0.01 0.02'/></body></worldbody>" \
+           "<actuator><motor name='door_motor' joint='hinge'/></actuator></mujoco>"
+    with pytest.raises(KhepmjError, match="actuators of its own \\(door_motor\\)"):
+        World(_write(tmp_path, door))
 
 
 def test_start_inside_obstacle_refused(paper_world):
