@@ -156,6 +156,9 @@ def run_episodes(lib, world, genomes: np.ndarray, genome: np.ndarray, keys: np.n
     e.path = _ptr(path, ctypes.c_double) if trajectory else None
     error = ctypes.create_string_buffer(1000)
     failed = lib.khepmj_episodes(m._address, n, int(threads), ctypes.byref(e), error, len(error))
+    message = error.value.decode(errors="replace")
+    if failed < 0:
+        raise RuntimeError(f"the closed loop could not make a batch of {n} simulations: {message}")
     if failed:
-        raise RuntimeError(f"the closed loop failed in {failed} simulation(s): {error.value.decode(errors='replace')}")
+        raise RuntimeError(f"the closed loop failed in {failed} simulation(s): {message}")
     return steps, final, path

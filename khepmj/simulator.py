@@ -115,8 +115,8 @@ class BatchSimulator:
         # the C loop has no occlusion rays (khepmj.geometry's segments stay in numpy)
         self._native = native_lib.load() if native is not False and not self.occlusion else None
         if native and self._native is None:
-            raise KhepmjError("the native closed loop is not available here (see the line above) "
-                              "or not with occlusion")
+            raise KhepmjError("the native closed loop casts no shadows: occlusion runs the numpy loop"
+                              if self.occlusion else "the native closed loop could not be built here (see above)")
         self._workers = None
         if self.threads > 1 and self._native is None:
             kwargs = dict(max_steps=self.max_steps, goal_radius_mm=self.goal_radius_mm,

@@ -125,5 +125,9 @@ def test_without_a_compiler_the_numpy_loop_runs(paper_world, monkeypatch, capfd)
     assert sim.loop == "numpy"
     assert "numpy loop" in capfd.readouterr().err
     assert sim.evaluate(np.zeros((1, GENOME_LENGTH)), Jobs.make(0, 500, 500, 0, 0)).steps[0] == 20
-    with pytest.raises(KhepmjError, match="native closed loop is not available"):
+    with pytest.raises(KhepmjError, match="could not be built"):
         BatchSimulator(paper_world, threads=1, native=True)
+    monkeypatch.undo()
+    assert BatchSimulator(paper_world, threads=1, occlusion=True).loop == "numpy"
+    with pytest.raises(KhepmjError, match="casts no shadows"):
+        BatchSimulator(paper_world, threads=1, occlusion=True, native=True)
