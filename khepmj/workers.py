@@ -1,7 +1,7 @@
 """Worker processes for the evaluator's numpy loop: one single-threaded lockstep loop per core.
 
 (The native loop needs none: its episodes run on MuJoCo's thread pool, khepmj.native.)
-MuJoCo's stepping calls keep the GIL, so with threads the numpy work between
+mujoco.rollout keeps the GIL while it steps, so with threads the numpy work between
 control steps (sensors, MLP) leaves the other cores idle. A process per core runs its
 own loop on its own shard: Python and physics then overlap across cores. A worker
 builds its world once and keeps it; jobs come back in job order, and a job's answer
