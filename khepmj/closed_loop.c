@@ -1,8 +1,9 @@
 // The evaluator's closed loop for one robot, in C: sensors, MLP, action, mj_step, until
 // the goal or max_steps. It is khepmj.simulator's numpy lockstep loop written per robot
-// (same sensor models, same noise stream, same arithmetic order where numpy's is known),
-// so that MuJoCo's own thread pool (mjb_apply) runs whole episodes with no Python between
-// control steps. Built and loaded by khepmj/native.py; see docs/PERFORMANCE.md.
+// (same sensor models, noise stream, actions and wheel commands; a reading or an MLP sum
+// may differ from numpy's in its last bit, which changes an action only at a tie: see
+// docs/MODEL.md), so that MuJoCo's own thread pool (mjb_apply) runs whole episodes with
+// no Python between control steps. Built and loaded by khepmj/native.py.
 
 #include <math.h>
 #include <stdint.h>

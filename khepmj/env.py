@@ -61,7 +61,8 @@ class KheperaEnv(dm_env.Environment):
         world = arena if isinstance(arena, World) else World(arena)
         # one robot: a thread pool would only add overhead to every step
         self._sim = BatchSimulator(world, threads=1, max_steps=int(max_steps),
-                                   goal_radius_mm=goal_radius_mm, noise=noise, occlusion=occlusion)
+                                   goal_radius_mm=goal_radius_mm, noise=noise, occlusion=occlusion,
+                                   native=False)  # the env steps LockstepBatch itself
         self._action_kind, self._reward_kind = action, reward
         self._random = _as_random(random)
         self._fixed_start = None if start is None else self._check_start(start)

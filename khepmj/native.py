@@ -12,6 +12,7 @@ returns None and the evaluator keeps its numpy loop (KHEPMJ_NATIVE=0 forces that
 import ctypes
 import hashlib
 import os
+import shlex
 import shutil
 import subprocess
 import sys
@@ -24,7 +25,7 @@ import numpy as np
 from khepmj import motion, sensors
 
 SOURCE = Path(__file__).with_name("closed_loop.c")
-# no -march=native and no contraction into fused multiply-adds: the same arithmetic as numpy's
+# no -march=native and no fused multiply-adds: one build gives the same numbers on any x86-64 CPU
 FLAGS = ["-O2", "-shared", "-fPIC", "-std=c99", "-D_DEFAULT_SOURCE", "-ffp-contract=off", "-fno-fast-math"]
 
 _loaded = None  # the library, False once building failed in this process
@@ -59,10 +60,11 @@ def _mujoco_files():
     return root / "include", (libs[0] if libs else None)
 
 
-def _compiler():
-    for name in (os.environ.get("CC"), "cc", "gcc", "clang"):
-        if name and shutil.which(name):
-            return shutil.which(name)
+def _compiler() -> list[str] | None:
+    """The C compiler's command line ($CC may hold several words, e.g. 'ccache gcc')."""
+    for words in (shlex.split(os.environ.get("CC", "")), ["cc"], ["gcc"], ["clang"]):
+        if words and shutil.which(words[0]):
+            return [shutil.which(words[0]), *words[1:]]
     return None
 
 
@@ -71,29 +73,50 @@ def _cache_dir() -> Path:
     return Path(base) / "khepmj"
 
 
-def build() -> Path:
+def _first_error(stderr: str) -> str:
+    lines = stderr.strip().splitlines() or ["?"]
+    return next((line for line in lines if "error" in line), lines[0]).strip()
+
+
+def build(rebuild: bool = False) -> Path:
     """The compiled library's path, compiling it if the cache lacks it; raises RuntimeError."""
     include, lib = _mujoco_files()
     cc = _compiler()
-    if cc is None or lib is None or not (include / "mujoco" / "mjbatch.h").exists():
-        raise RuntimeError("no C compiler (set CC) or no MuJoCo headers to build khepmj's closed loop")
-    key = hashlib.sha256(SOURCE.read_bytes() + mujoco.__version__.encode() + " ".join(FLAGS).encode()
-                         + cc.encode() + sys.platform.encode()).hexdigest()[:16]
+    if cc is None:
+        raise RuntimeError("no C compiler found (set CC) to build khepmj's native closed loop")
+    if lib is None or not (include / "mujoco" / "mjbatch.h").exists():
+        raise RuntimeError(f"MuJoCo {mujoco.__version__} has no batch C API (mjbatch.h) to build the native loop on")
+    # the library path is in the key: -rpath ties a build to one installation of MuJoCo
+    key = hashlib.sha256(SOURCE.read_bytes() + mujoco.__version__.encode() + " ".join(FLAGS + cc).encode()
+                         + str(lib.resolve()).encode() + sys.platform.encode()).hexdigest()[:16]
     target = _cache_dir() / f"closed_loop-{key}.so"
-    if target.exists():
+    if target.exists() and not rebuild:
         return target
     target.parent.mkdir(parents=True, exist_ok=True)
     # compile beside the target, then rename: several processes may build at once
     fd, tmp = tempfile.mkstemp(suffix=".so", dir=target.parent)
     os.close(fd)
-    cmd = [cc, *FLAGS, "-I", str(include), "-o", tmp, str(SOURCE), str(lib), f"-Wl,-rpath,{lib.parent}", "-lm"]
-    done = subprocess.run(cmd, capture_output=True, text=True)
-    if done.returncode != 0:
-        os.unlink(tmp)
-        raise RuntimeError(f"{Path(cc).name} could not build {SOURCE.name}: "
-                           f"{(done.stderr.strip().splitlines() or ['?'])[0]}")
-    os.replace(tmp, target)
+    try:
+        cmd = [*cc, *FLAGS, "-I", str(include), "-o", tmp, str(SOURCE), str(lib), f"-Wl,-rpath,{lib.parent}", "-lm"]
+        try:
+            done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        except subprocess.TimeoutExpired:
+            raise RuntimeError(f"{Path(cc[0]).name} took over 120 s to build {SOURCE.name}") from None
+        if done.returncode != 0:
+            raise RuntimeError(f"{Path(cc[0]).name} could not build {SOURCE.name}: {_first_error(done.stderr)}")
+        os.replace(tmp, target)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
     return target
+
+
+def _open(path: Path):
+    lib = ctypes.CDLL(str(path))
+    lib.khepmj_episodes.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int,
+                                    ctypes.POINTER(Episodes), ctypes.c_char_p, ctypes.c_int]
+    lib.khepmj_episodes.restype = ctypes.c_int
+    return lib
 
 
 def load():
@@ -103,15 +126,14 @@ def load():
         return None
     if _loaded is None:
         try:
-            lib = ctypes.CDLL(str(build()))
-            lib.khepmj_episodes.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int,
-                                            ctypes.POINTER(Episodes), ctypes.c_char_p, ctypes.c_int]
-            lib.khepmj_episodes.restype = ctypes.c_int
-            _loaded = lib
-        except (RuntimeError, OSError) as exc:
+            try:
+                _loaded = _open(build())
+            except (OSError, AttributeError):  # a cached build that does not load: build it again, once
+                _loaded = _open(build(rebuild=True))
+        except (RuntimeError, OSError, AttributeError) as exc:
             _loaded = False
             if not _warned:
-                print(f"khepmj: {exc}; the evaluator runs its numpy loop (slower, same model)", file=sys.stderr)
+                print(f"khepmj: {exc}; the evaluator runs its numpy loop (slower, same numbers)", file=sys.stderr)
                 _warned = True
     return _loaded or None
 

@@ -116,7 +116,8 @@ class BatchSimulator:
         self._native = native_lib.load() if native is not False and not self.occlusion else None
         if native and self._native is None:
             raise KhepmjError("the native closed loop casts no shadows: occlusion runs the numpy loop"
-                              if self.occlusion else "the native closed loop could not be built here (see above)")
+                              if self.occlusion else "the native closed loop is off (KHEPMJ_NATIVE=0) or could "
+                              "not be built here (the line above says why)")
         self._workers = None
         if self.threads > 1 and self._native is None:
             kwargs = dict(max_steps=self.max_steps, goal_radius_mm=self.goal_radius_mm,
@@ -152,7 +153,8 @@ class BatchSimulator:
         self.check_jobs(genomes, jobs)
         n = len(jobs)
         if self._native is not None:
-            chunk = NATIVE_CHUNK_JOBS * self.threads
+            # paths are stored for max_steps + 1 steps per job: smaller calls when asked for them
+            chunk = (NATIVE_CHUNK_JOBS // 4 if trajectory else NATIVE_CHUNK_JOBS) * self.threads
             return Outcomes.concatenate([self._evaluate_native(genomes, jobs.take(slice(k, k + chunk)), trajectory)
                                          for k in range(0, max(n, 1), chunk)])
         if self._workers is None or n < SHARD_MIN_JOBS * self.threads:

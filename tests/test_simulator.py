@@ -92,9 +92,12 @@ def _lamp_jobs(world, rng, n):
 
 
 @pytest.mark.parametrize("arena,noise", [("paper", True), ("paper", False), ("ks-T", True)])
-def test_native_loop_is_the_numpy_loop(arena, noise, rng):
+def test_native_loop_is_the_numpy_loop(arena, noise, rng, monkeypatch):
     """The C loop and the numpy loop give the same outcomes and paths, bit for bit."""
+    from khepmj import simulator
     from khepmj.world import World
+
+    monkeypatch.setattr(simulator, "NATIVE_CHUNK_JOBS", 16)  # several native calls per batch
 
     world = World(arena)
     genomes = rng.normal(0, 1, (40, GENOME_LENGTH))
@@ -131,3 +134,14 @@ def test_without_a_compiler_the_numpy_loop_runs(paper_world, monkeypatch, capfd)
     assert BatchSimulator(paper_world, threads=1, occlusion=True).loop == "numpy"
     with pytest.raises(KhepmjError, match="casts no shadows"):
         BatchSimulator(paper_world, threads=1, occlusion=True, native=True)
+
+
+def test_a_cached_build_that_does_not_load_is_rebuilt(tmp_path, monkeypatch):
+    from khepmj import native
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.setattr(native, "_loaded", None)
+    path = native.build()
+    path.write_bytes(b"not a library")
+    assert native.load() is not None
+    assert path.read_bytes()[:4] == b"\x7fELF"
