@@ -76,6 +76,12 @@ class Outcomes:
     def fitness(self) -> np.ndarray:
         return fitness(self.final_distance_mm, self.steps, self.reached, self.max_steps)
 
+    @classmethod
+    def empty(cls, n: int, max_steps: int, trajectory: bool) -> "Outcomes":
+        """Zeroed outcomes for n jobs, to be filled in."""
+        return cls(np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=bool), max_steps,
+                   [None] * n if trajectory else None)
+
     def __len__(self) -> int:
         return len(self.steps)
 
@@ -168,8 +174,7 @@ class BatchSimulator:
     def _evaluate_native(self, genomes: np.ndarray, jobs: Jobs, trajectory: bool) -> Outcomes:
         """Whole episodes in C on MuJoCo's thread pool (khepmj.native)."""
         n = len(jobs)
-        out = Outcomes(np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=bool),
-                       self.max_steps, [None] * n if trajectory else None)
+        out = Outcomes.empty(n, self.max_steps, trajectory)
         if n == 0:
             return out
         m, q = self.world.model, self.world.qpos_offset
@@ -192,8 +197,7 @@ class BatchSimulator:
     def _evaluate_here(self, genomes: np.ndarray, jobs: Jobs, trajectory: bool) -> Outcomes:
         """The lockstep loop on this process's one core."""
         n = len(jobs)
-        out = Outcomes(np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=bool),
-                       self.max_steps, [None] * n if trajectory else None)
+        out = Outcomes.empty(n, self.max_steps, trajectory)
         if n == 0:
             return out
         w_in, w_out = controller.split(genomes)
