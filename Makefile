@@ -12,5 +12,5 @@ test:  ## set up, then run the whole test suite
 	$(PYTHON) -m ruff check .
 	MUJOCO_GL=$${MUJOCO_GL:-egl} $(PYTHON) -m pytest -q
 
-run5:  ## the paper's method 5 at the paper's sizes (about 48 minutes on 2 cores)
+run5:  ## the paper's method 5 at the paper's sizes (about 42 minutes on 2 cores)
 	$(PYTHON) scripts/coevolve.py --method 5
