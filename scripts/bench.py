@@ -116,7 +116,7 @@ def evaluator_bench(args):
     world = World(args.arena)
     threads = args.threads or os.cpu_count()
     genomes, jobs = _jobs(world, args.batch)
-    reps = {"closed": [], "closed1": [], "open": [], "numpy": []}
+    reps = {"closed": [], "closed1": [], "open": [], "open1": [], "numpy": []}
     from khepmj.simulator import BatchSimulator
 
     # the goal radius is ~0 so every robot runs all its steps: the same work as the open loop
@@ -129,6 +129,7 @@ def evaluator_bench(args):
         reps["closed"].append(closed_loop(sims["closed"], genomes, jobs))
         reps["open"].append(open_loop(world, jobs, threads, controls))
         reps["closed1"].append(closed_loop(sims["closed1"], genomes, jobs))
+        reps["open1"].append(open_loop(world, jobs, 1, controls))
         reps["numpy"].append(closed_loop(sims["numpy"], genomes, jobs))
     loop = sims["closed"].loop
     for sim in sims.values():
@@ -144,6 +145,8 @@ def evaluator_bench(args):
         "speedup_vs_naive": med["closed"] / naive_rate,
         "closed_loop_1_thread_control_steps_per_s": med["closed1"],
         "thread_scaling": med["closed"] / med["closed1"],
+        # what the machine itself gives: MuJoCo's open loop on all threads over one
+        "open_loop_thread_scaling": med["open"] / med["open1"],
         "loop": loop,
         "numpy_loop_control_steps_per_s": med["numpy"],
         "numpy_loop_ratio_to_open_loop": med["numpy"] / med["open"],
@@ -157,7 +160,8 @@ def evaluator_bench(args):
               "naive_control_steps_per_s"):
         print(f"{k:44s} {res[k]:16,.0f}")
     print(f"{'loop':44s} {loop:>16s}")
-    for k in ("ratio_to_open_loop", "speedup_vs_naive", "thread_scaling", "numpy_loop_ratio_to_open_loop"):
+    for k in ("ratio_to_open_loop", "speedup_vs_naive", "thread_scaling", "open_loop_thread_scaling",
+              "numpy_loop_ratio_to_open_loop"):
         print(f"{k:44s} {res[k]:16.2f}")
     return res
 
