@@ -1,11 +1,12 @@
 """The evaluator's closed loop in C (khepmj/closed_loop.c), built on first use.
 
-Between two control steps the numpy lockstep loop costs about a fifth of a physics
-step per robot; written per robot in C and run by MuJoCo's own thread pool
-(`mjb_apply`), whole episodes go by with no Python between steps. The source is
-compiled against the installed MuJoCo's headers and library with the system C
-compiler ($CC, else cc, gcc or clang) and cached under $XDG_CACHE_HOME/khepmj, keyed
-by the source, MuJoCo's version and the flags. Where no compiler works, `load()`
+Between two control steps the numpy lockstep loop costs about a third of a physics
+step per robot (numpy, and the batch's state copies); written per robot in C and run by
+MuJoCo's own thread pool (`mjb_apply`), whole episodes go by with no Python between
+steps. The source is compiled against the installed MuJoCo's headers and library with
+the system C compiler ($CC, else cc, gcc or clang) and cached under
+$XDG_CACHE_HOME/khepmj (default ~/.cache/khepmj), keyed by the source, the compiler,
+the flags and MuJoCo's version and path. Where no compiler works, `load()`
 returns None and the evaluator keeps its numpy loop (KHEPMJ_NATIVE=0 forces that).
 """
 
@@ -25,7 +26,7 @@ import numpy as np
 from khepmj import motion, sensors
 
 SOURCE = Path(__file__).with_name("closed_loop.c")
-# no -march=native and no fused multiply-adds: one build gives the same numbers on any x86-64 CPU
+# no -march=native (a cached build runs on any CPU of its kind) and no fused multiply-adds (plain IEEE sums)
 FLAGS = ["-O2", "-shared", "-fPIC", "-std=c99", "-D_DEFAULT_SOURCE", "-ffp-contract=off", "-fno-fast-math"]
 
 _loaded = None  # the library, False once building failed in this process
