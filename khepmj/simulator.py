@@ -25,7 +25,7 @@ from khepmj.workers import Workers
 from khepmj.world import World
 
 SHARD_MIN_JOBS = 8    # below this many jobs per core a batch stays in this process
-NATIVE_CHUNK_JOBS = 256  # jobs per core in one native call: Ctrl-C is seen between calls
+NATIVE_CHUNK_JOBS = 128  # jobs per core in one native call (at most ~2.6 s): Ctrl-C is seen between calls
 GOAL_RADIUS_MM = 50.0  # centre of the robot within 50 mm of the lamp: the 55 mm robot touches its 34 mm base
 
 

@@ -31,7 +31,7 @@ def test_sensor_sites_at_khepera_poses(paper_world):
     np.testing.assert_allclose(np.cos(np.deg2rad(facing - [90, 45, 0, 0, -45, -90, 180, 180])), 1, atol=1e-9)
 
 
-@pytest.mark.parametrize("arena", ["paper", "empty", "maze"])
+@pytest.mark.parametrize("arena", ["paper", "empty", "maze", "open"])
 def test_arenas_load(arena):
     w = World(arena)
     assert w.lamp_names[0] == "lamp"
