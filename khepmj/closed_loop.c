@@ -88,7 +88,7 @@ static double heading_of(const double* q) {  // q: the free joint's qpos (x y z 
 
 // wheel speed targets (left, right) for one control step from this state's readings
 static void control(const Episodes* e, const mjData* d, const double* w, uint64_t key, int step,
-                    double x, double y, double heading, double ctrl[2]) {
+                    double x, double y, const double* q, double ctrl[2]) {
   double u[N_CHANNELS];
   if (e->noisy) {
     for (int c = 0; c < N_CHANNELS; c++) {
@@ -117,7 +117,8 @@ static void control(const Episodes* e, const mjData* d, const double* w, uint64_
   for (int l = 0; l < e->nlamp; l++) {
     near |= hypot(x - e->lamps_mm[2 * l], y - e->lamps_mm[2 * l + 1]) < e->light_range_mm + e->sensor_reach_mm;
   }
-  if (near) {
+  if (near) {  // the heading is needed only for the light geometry
+    double heading = heading_of(q);
     double c = cos(heading), s = sin(heading);
     for (int k = 0; k < N_SENSORS; k++) {
       double px = x + c * e->sensor_pos_mm[k][0] - s * e->sensor_pos_mm[k][1];
@@ -181,7 +182,7 @@ static void episode(const mjModel* m, mjData* d, int sim, void* arg) {
     double dist = hypot(x - e->goal_mm[0], y - e->goal_mm[1]);
     if (dist < e->goal_radius_mm || step >= e->max_steps) break;
     double ctrl[2];
-    control(e, d, w, e->key[sim], step, x, y, heading_of(q), ctrl);
+    control(e, d, w, e->key[sim], step, x, y, q, ctrl);
     d->ctrl[0] = ctrl[0];
     d->ctrl[1] = ctrl[1];
     // mj_step leaves the sensors of the state it started from, as the lockstep loop reads them
