@@ -16,7 +16,8 @@
 #define N_INPUTS 17
 #define N_HIDDEN 17
 #define N_CHANNELS 18  // noise uniforms per control step: 8 IR, 8 light, 2 motors
-#define N_KNOTS 8
+#define MAX_IR_EDGES 16
+#define MAX_JUMP_M 0.1  // no control step moves the robot 100 mm: a larger jump is MuJoCo's reset
 
 typedef struct {
   // world
@@ -29,8 +30,9 @@ typedef struct {
   const double* lamps_mm;          // (nlamp, 2)
   double goal_mm[2];
   // sensor and motor models (khepmj/sensors.py, khepmj/motion.py)
-  double ir_curve_mm[N_KNOTS];
-  double ir_curve_counts[N_KNOTS];
+  int n_ir_edges;
+  double ir_edges_mm[MAX_IR_EDGES];      // the IR step curve: counts[i] for edges[i-1] < d <= edges[i]
+  double ir_counts[MAX_IR_EDGES + 1];
   double ir_range_mm, ir_max, ir_dark_levels;
   double light_dark, light_min, light_range_mm, light_half_angle, light_depth, sensor_reach_mm;
   double wheel_speed;              // rad/s
@@ -47,6 +49,7 @@ typedef struct {
   int64_t* steps;
   double* final_xy_m;              // (n, 2): the robot's qpos x, y when it stopped
   double* path;                    // (n, max_steps + 1, 7): qpos of the free joint each step, or NULL
+  int8_t* unstable;                // 1 where the physics blew up (MuJoCo reset the simulation)
 } Episodes;
 
 static const uint64_t GOLDEN = 0x9E3779B97F4A7C15ULL;
@@ -57,15 +60,11 @@ static uint64_t mix(uint64_t z) {
   return z ^ (z >> 31);
 }
 
-// numpy.interp on increasing knots, as numpy computes it
-static double interp(double x, const double* xp, const double* fp) {
-  if (x <= xp[0]) return fp[0];
-  if (x >= xp[N_KNOTS - 1]) return fp[N_KNOTS - 1];
-  int j = 0;
-  while (xp[j + 1] <= x) j++;
-  if (xp[j] == x) return fp[j];
-  double slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j]);
-  return slope * (x - xp[j]) + fp[j];
+// the IR step curve (numpy.searchsorted(edges, d, side="left") picks the step)
+static double ir_step(const Episodes* e, double d) {
+  int i = 0;
+  while (i < e->n_ir_edges && d > e->ir_edges_mm[i]) i++;
+  return e->ir_counts[i];
 }
 
 // numpy's float remainder: the sign of the divisor
@@ -86,6 +85,21 @@ static double heading_of(const double* q) {  // q: the free joint's qpos (x y z 
   return atan2(2.0 * (w * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));
 }
 
+// the paper's actions as wheel speed targets, with Khepera Simulator 2.0's motor noise: one
+// factor a step on the whole command, U[0.9, 1.1] for a translation and, for a turn, the
+// mean of the two U[0.95, 1.05] that simulator draws for the two halves of its turn
+// (khepmj.controller.wheel_speeds: the same products in the same order)
+static void motor_command(const Episodes* e, int first_high, int second_high, const double* u, double ctrl[2]) {
+  double left = first_high ? 1.0 : -1.0, right = second_high ? 1.0 : -1.0;
+  ctrl[0] = left * e->wheel_speed;
+  ctrl[1] = right * e->wheel_speed;
+  if (e->noisy) {
+    double factor = first_high != second_high ? 0.95 + 0.05 * (u[0] + u[1]) : 0.9 + 0.2 * u[0];
+    ctrl[0] = ctrl[0] * factor;
+    ctrl[1] = ctrl[1] * factor;
+  }
+}
+
 // wheel speed targets (left, right) for one control step from this state's readings
 static void control(const Episodes* e, const mjData* d, const double* w, uint64_t key, int step,
                     double x, double y, const double* q, double ctrl[2]) {
@@ -99,8 +113,8 @@ static void control(const Episodes* e, const mjData* d, const double* w, uint64_
   double in[N_INPUTS];
   for (int k = 0; k < N_SENSORS; k++) {  // IR counts
     double dist = d->sensordata[e->range_adr[k]] * 1000.0;
-    int sensed = dist >= 0.0 && dist < e->ir_range_mm;
-    double counts = interp(sensed ? dist : e->ir_range_mm, e->ir_curve_mm, e->ir_curve_counts);
+    int sensed = dist >= 0.0 && dist <= e->ir_range_mm;
+    double counts = sensed ? ir_step(e, dist) : 0.0;
     double ir;
     if (!e->noisy) {
       ir = sensed ? counts : 0.0;
@@ -157,13 +171,7 @@ static void control(const Episodes* e, const mjData* d, const double* w, uint64_
   }
   int high[2] = {sigmoid(z_out[0]) > 0.5, sigmoid(z_out[1]) > 0.5};
   // the paper's actions: both high forward, both low back, first high turn right, second high turn left
-  double left = high[0] ? 1.0 : -1.0, right = high[1] ? 1.0 : -1.0;
-  ctrl[0] = left * e->wheel_speed;
-  ctrl[1] = right * e->wheel_speed;
-  if (e->noisy) {
-    ctrl[0] = ctrl[0] * (0.95 + 0.1 * u[2 * N_SENSORS]);
-    ctrl[1] = ctrl[1] * (0.95 + 0.1 * u[2 * N_SENSORS + 1]);
-  }
+  motor_command(e, high[0], high[1], u + 2 * N_SENSORS, ctrl);
 }
 
 // mjfBatchFunc: one whole episode of simulation `sim`
@@ -174,20 +182,26 @@ static void episode(const mjModel* m, mjData* d, int sim, void* arg) {
   double* path = e->path ? e->path + (size_t)sim * (e->max_steps + 1) * 7 : NULL;
   memcpy(d->qpos, e->qpos0 + (size_t)sim * e->nq, sizeof(double) * e->nq);
   mju_zero(d->qvel, m->nv);
+  d->time = 0.0;
   mj_forward(m, d);  // the sensors at the start
-  int step = 0;
+  int step = 0, unstable = 0;
   for (;; step++) {
     if (path) memcpy(path + (size_t)step * 7, q, sizeof(double) * 7);
     double x = q[0] * 1000.0, y = q[1] * 1000.0;
     double dist = hypot(x - e->goal_mm[0], y - e->goal_mm[1]);
-    if (dist < e->goal_radius_mm || step >= e->max_steps) break;
+    if (unstable || dist < e->goal_radius_mm || step >= e->max_steps) break;
     double ctrl[2];
     control(e, d, w, e->key[sim], step, x, y, q, ctrl);
     d->ctrl[0] = ctrl[0];
     d->ctrl[1] = ctrl[1];
+    double time = d->time, x0 = q[0], y0 = q[1];
     // mj_step leaves the sensors of the state it started from, as the lockstep loop reads them
     for (int k = 0; k < e->substeps; k++) mj_step(m, d);
+    // MuJoCo resets a simulation that blew up (time goes back, the robot jumps): the
+    // lockstep loop's test (khepmj.simulator.blew_up), in the same arithmetic
+    unstable = !(d->time > time) || !(fabs(q[0] - x0) <= MAX_JUMP_M) || !(fabs(q[1] - y0) <= MAX_JUMP_M);
   }
+  e->unstable[sim] = (int8_t)unstable;
   e->steps[sim] = step;
   e->final_xy_m[2 * sim] = q[0];
   e->final_xy_m[2 * sim + 1] = q[1];

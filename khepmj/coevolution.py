@@ -15,8 +15,10 @@ its mean over its evaluations, which ranks as the paper's sum does). A pattern's
 fitness, minimised). Selection of patterns maximises
     shared_difficulty_p = sum_r (F_MAX - f_rp) / N_p,
 N_p = number of patterns closer than R to p, itself included (N_p = 1 without
-sharing), F_MAX = 148 the highest fitness a robot can score: dividing this
-non-negative "how hard" by N penalises crowding, as sharing means to.
+sharing), F_MAX the highest fitness a robot can score in max_steps (148 at the paper's
+2000): dividing this non-negative "how hard" by N penalises crowding, as sharing means to.
+A job whose physics blew up (Outcomes.unstable) has fitness NaN: it is counted in the
+log's `unstable` column and left out of every sum and mean.
 """
 
 import time
@@ -28,14 +30,32 @@ import numpy as np
 from khepmj import ga
 from khepmj.config import Config
 from khepmj.controller import GENOME_LENGTH
-from khepmj.fitness import B_MM, A, C, D
+from khepmj.fitness import fitness
 from khepmj.noise import derive_seed
 from khepmj.simulator import Jobs
 from khepmj.world import World
 
-F_MAX = A * B_MM + 2000**2 * C + D  # reached at step 0: 148
 LOG_COLUMNS = ("generation", "evaluations", "best_fitness", "mean_fitness", "best_selection",
-               "pattern_best", "pattern_mean", "pattern_spread_mm", "reached_fraction", "wall_seconds")
+               "pattern_best", "pattern_mean", "pattern_spread_mm", "reached_fraction", "unstable",
+               "wall_seconds")
+
+
+def f_max(max_steps: int) -> float:
+    """The highest fitness a robot can score: the goal reached at step 0 (148 at 2000 steps)."""
+    return float(fitness(0.0, 0, True, max_steps))
+
+
+def nan_mean(values: np.ndarray, axis: int) -> np.ndarray:
+    """Mean over the entries that are not NaN; NaN where there are none."""
+    valid = ~np.isnan(values)
+    total = np.where(valid, values, 0.0).sum(axis=axis)
+    count = valid.sum(axis=axis)
+    return np.where(count > 0, total / np.maximum(count, 1), np.nan)
+
+
+def _selectable(score: np.ndarray) -> np.ndarray:
+    """Scores for selection: NaN (never evaluated stably) ranks last."""
+    return np.where(np.isnan(score), -np.inf, score)
 
 
 @dataclass
@@ -50,6 +70,7 @@ class State:
     pattern_score: np.ndarray  # (m,)
     best: np.ndarray           # (323,) the best robot of the last generation
     best_fitness: float
+    champions: np.ndarray      # (k, 323) the top k robots of the last generation, best first; (0, 323) at first
 
     def arrays(self) -> dict:
         return {k: np.asarray(v) for k, v in self.__dict__.items()}
@@ -57,7 +78,7 @@ class State:
     @classmethod
     def from_arrays(cls, a) -> "State":
         return cls(int(a["generation"]), a["robots"], a["robot_score"], a["history"], a["patterns"],
-                   a["pattern_score"], a["best"], float(a["best_fitness"]))
+                   a["pattern_score"], a["best"], float(a["best_fitness"]), a["champions"])
 
 
 @dataclass
@@ -75,7 +96,7 @@ def initial_state(cfg: Config, world: World) -> State:
     robots = rng.normal(0.0, cfg.robots.init_sigma, (n, GENOME_LENGTH))
     patterns = random_patterns(world, rng, m)
     return State(0, robots, np.full(n, -np.inf), np.full((n, cfg.coevolution.inter_generation_window), np.nan),
-                 patterns, np.full(m, -np.inf), robots[0].copy(), -np.inf)
+                 patterns, np.full(m, -np.inf), robots[0].copy(), -np.inf, np.zeros((0, GENOME_LENGTH)))
 
 
 def random_patterns(world: World, rng: np.random.Generator, m: int) -> np.ndarray:
@@ -84,7 +105,8 @@ def random_patterns(world: World, rng: np.random.Generator, m: int) -> np.ndarra
 
 
 def repair(world: World, patterns: np.ndarray) -> np.ndarray:
-    """Patterns moved to the nearest free position where they landed in an obstacle or outside."""
+    """Headings wrapped to [-pi, pi); a pattern still in an obstacle or outside (the GA breeds
+    such children again, up to 100 times) moves to the nearest free position."""
     out = patterns.copy()
     out[:, 2] = (out[:, 2] + np.pi) % (2 * np.pi) - np.pi
     bad = ~world.is_free(out[:, 0], out[:, 1])
@@ -99,13 +121,19 @@ def sharing_counts(positions: np.ndarray, radius_mm: float) -> np.ndarray:
     return (d < radius_mm).sum(axis=1)
 
 
+def shared_difficulty(fitness_rp: np.ndarray, counts: np.ndarray, f_max_: float) -> np.ndarray:
+    """sum_r (F_MAX - f_rp) / N_p per pattern (fitness_rp: evaluators x patterns; NaN left out)."""
+    return np.nansum(f_max_ - fitness_rp, axis=0) / counts
+
+
 def inter_generation_fitness(history: np.ndarray, mode: str) -> np.ndarray:
-    """Mean or sum of each robot's recorded per-generation fitness within the window."""
+    """Mean or sum of each robot's recorded per-generation fitness within the window
+    (NaN where none is recorded)."""
     valid = ~np.isnan(history)
     total = np.where(valid, history, 0.0).sum(axis=1)
     if mode == "sum":
-        return total
-    return total / np.maximum(valid.sum(axis=1), 1)
+        return np.where(valid.any(axis=1), total, np.nan)
+    return nan_mean(history, axis=1)
 
 
 def record(history: np.ndarray, fitness: np.ndarray) -> np.ndarray:
@@ -134,7 +162,7 @@ def _jobs(cfg: Config, generation: int, phase: int, robots: np.ndarray, patterns
 
 
 def _top(scores: np.ndarray, k: int) -> np.ndarray:
-    return ga.truncation(scores, k / len(scores))[:k]
+    return ga.truncation(_selectable(scores), k / len(scores))[:k]
 
 
 class Evolution:
@@ -150,6 +178,7 @@ class Evolution:
         self.pattern_ops = ga.Operators(p.selection_rate, p.crossover_rate, p.mutation_rate,
                                         np.array([p.mutation_sigma_mm, p.mutation_sigma_mm,
                                                   p.mutation_sigma_heading]), p.elitism)
+        self.f_max = f_max(cfg.evaluation.max_steps)
 
     def step(self, state: State) -> tuple[State, Generation]:
         t0 = time.perf_counter()
@@ -175,45 +204,59 @@ class Evolution:
         jobs = _jobs(self.cfg, state.generation, 2, np.arange(n), start, 1)
         out = self.evaluate(state.robots, jobs)
         fit = out.fitness
-        difficulty = np.array([fit.sum()])
-        return self._evolve_robots(state, rng, fit, out.reached.mean(), len(jobs), start, start, difficulty)
+        difficulty = np.array([np.nansum(fit)])
+        return self._evolve_robots(state, rng, fit, out.reached.mean(), len(jobs), start, start, difficulty,
+                                   int(out.unstable.sum()))
 
     # -- methods 3 to 8 -------------------------------------------------------------
     def _coevolution_generation(self, state: State, rng) -> tuple[State, Generation]:
         cfg, co = self.cfg, self.cfg.coevolution
         n, m = len(state.robots), len(state.patterns)
         modified = co.scheme == "modified"
-        # 1. patterns evaluated by all robots, or by the top k
-        evaluators = _top(state.robot_score, min(co.top_k, n)) if modified else np.arange(n)
+        # 1. patterns evaluated by all robots, or by the top k of the last generation's robots
+        # (the first k in generation 0), taken from what was evaluated: with elitism they are
+        # the population's first k, without it they live on outside it
+        k = min(co.top_k, n)
+        if modified:
+            evaluating = state.champions if len(state.champions) else state.robots[:k]
+            evaluators = np.arange(len(evaluating))
+        else:
+            evaluating, evaluators = state.robots, np.arange(n)
         jobs1 = _jobs(cfg, state.generation, 0, evaluators, state.patterns, 1)
-        out1 = self.evaluate(state.robots, jobs1)
+        out1 = self.evaluate(evaluating, jobs1)
         f1 = out1.fitness.reshape(len(evaluators), m)
-        difficulty_sum = f1.sum(axis=0)
+        difficulty_sum = np.nansum(f1, axis=0)
         counts = sharing_counts(state.patterns, co.sharing_radius_mm) if co.sharing else np.ones(m)
-        shared = (len(evaluators) * F_MAX - difficulty_sum) / counts
+        shared = shared_difficulty(f1, counts, self.f_max)
         evaluated = state.patterns
-        # 2. patterns evolve
-        new_patterns, origin = ga.next_generation(state.patterns, shared, self.pattern_ops, rng)
+        # 2. patterns evolve; a child bred into an obstacle is bred again (repair would pile them on walls)
+        new_patterns, origin = ga.next_generation(state.patterns, shared, self.pattern_ops, rng,
+                                                  accept=lambda c: bool(self.world.is_free(c[0], c[1])))
         new_patterns = repair(self.world, new_patterns)
         pattern_score = np.where(origin >= 0, shared[np.maximum(origin, 0)], -np.inf)
-        # 3. robots evaluated by all (new) patterns, or by the top k, each robot_repeats times
-        judges = new_patterns[_top(pattern_score, min(co.top_k, m))] if modified else new_patterns
+        # 3. robots evaluated by all (new) patterns, or by the top k of the patterns just
+        # evaluated (with elitism, the survivors that head the new population), each
+        # robot_repeats times
+        judges = state.patterns[_top(shared, min(co.top_k, m))] if modified else new_patterns
         jobs2 = _jobs(cfg, state.generation, 1, np.arange(n), judges, co.robot_repeats)
         out2 = self.evaluate(state.robots, jobs2)
-        fit = out2.fitness.reshape(n, -1).mean(axis=1)
+        fit = nan_mean(out2.fitness.reshape(n, -1), axis=1)
         reached = np.concatenate([out1.reached, out2.reached]).mean()
+        unstable = int(out1.unstable.sum() + out2.unstable.sum())
         state = State(state.generation, state.robots, state.robot_score, state.history, new_patterns,
-                      pattern_score, state.best, state.best_fitness)
+                      pattern_score, state.best, state.best_fitness, state.champions)
         return self._evolve_robots(state, rng, fit, reached, len(jobs1) + len(jobs2), evaluated,
-                                   new_patterns, difficulty_sum)
+                                   new_patterns, difficulty_sum, unstable)
 
     # -- 4. robots evolve -------------------------------------------------------------
     def _evolve_robots(self, state: State, rng, fit, reached, evaluations, evaluated, next_patterns,
-                       difficulty_sum) -> tuple[State, Generation]:
+                       difficulty_sum, unstable) -> tuple[State, Generation]:
         co = self.cfg.coevolution
         history = record(state.history, fit)
         score = inter_generation_fitness(history, co.inter_generation_mode) if co.inter_generation else fit
+        score = _selectable(score)
         best = int(ga.truncation(score, 1 / len(score))[0])
+        champions = state.robots[_top(score, min(co.top_k, len(score)))]
         robots, origin = ga.next_generation(state.robots, score, self.robot_ops, rng)
         survivor = origin >= 0
         new_history = np.where(survivor[:, None], history[np.maximum(origin, 0)], np.nan)
@@ -221,14 +264,15 @@ class Evolution:
         row = {
             "generation": state.generation,
             "evaluations": int(evaluations),
-            "best_fitness": float(fit.max()),
-            "mean_fitness": float(fit.mean()),
+            "best_fitness": float(np.nanmax(fit)) if np.isfinite(fit).any() else float("nan"),
+            "mean_fitness": float(nan_mean(fit, axis=0)),
             "best_selection": float(score[best]),
             "pattern_best": float(difficulty_sum.min()),
             "pattern_mean": float(difficulty_sum.mean()),
             "pattern_spread_mm": spread_mm(evaluated),
             "reached_fraction": float(reached),
+            "unstable": unstable,
         }
         new = State(state.generation + 1, robots, new_score, new_history, next_patterns,
-                    state.pattern_score, state.robots[best].copy(), float(score[best]))
+                    state.pattern_score, state.robots[best].copy(), float(score[best]), champions)
         return new, Generation(row, evaluated, difficulty_sum)

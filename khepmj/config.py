@@ -25,7 +25,7 @@ def _rng(lo=None, hi=None, lo_open=False):
 
 @dataclass
 class Evaluation:
-    max_steps: int = field(default=2000, metadata=_rng(1))
+    max_steps: int = field(default=2000, metadata=_rng(1, 2**31 - 1))  # the C loop counts in an int
     goal_radius_mm: float = field(default=50.0, metadata=_rng(0, lo_open=True))
     noise: bool = True
     occlusion: bool = False
@@ -171,7 +171,16 @@ def set_key(data: dict, dotted: str, value) -> dict:
 
 def build(data: dict, source: str) -> Config:
     """A validated Config from a raw mapping; `source` names where it came from."""
-    return _build(Config, data, source, "")
+    cfg = _build(Config, data, source, "")
+    check_combinations(cfg, source)
+    return cfg
+
+
+def check_combinations(cfg: Config, source: str) -> None:
+    """Refuse settings that would quietly turn one method into another."""
+    if cfg.coevolution.inter_generation and not cfg.robots.elitism:
+        raise KhepmjError(f"{source}: 'coevolution.inter_generation: true' needs 'robots.elitism: true' (without "
+                          "it no robot outlives a generation and the record is the current generation's alone)")
 
 
 def _build(cls, data, source, prefix):
@@ -245,6 +254,9 @@ def load(method: int | None = None, config_file: Path | None = None, overrides=(
     data, files = load_file(path)
     source = str(path)
     if method is not None:
+        if config_file and data.get("method") not in (None, method):
+            raise KhepmjError(f"--method {method} and --config {config_file} (method: {data['method']}) "
+                              "disagree; give one of them, or a config file without a 'method' key")
         data = set_key(data, "method", method)
     if preset is not None:
         if preset not in PRESETS:

@@ -81,9 +81,13 @@ def actions(out: np.ndarray) -> np.ndarray:
 def wheel_speeds(action: np.ndarray, motor_u: np.ndarray | None) -> np.ndarray:
     """Wheel angular velocity targets (B, 2) in rad/s, (left, right).
 
-    Motor noise as in Khepera Simulator 2.0's +-5 % on each turn of the motors.
+    Motor noise as Khepera Simulator 2.0's: one factor a step scales the whole command,
+    U[0.9, 1.1] for a translation (forward, back) and for a turn the mean of the two
+    U[0.95, 1.05] that simulator draws for the two halves of its turn (motor_u: (B, 2)).
     """
     speeds = np.asarray(motion.ACTION_WHEELS)[action] * motion.WHEEL_SPEED_RAD_S
     if motor_u is not None:
-        speeds = speeds * (0.95 + 0.1 * motor_u)
+        turn = (action == motion.TURN_RIGHT) | (action == motion.TURN_LEFT)
+        factor = np.where(turn, 0.95 + 0.05 * (motor_u[:, 0] + motor_u[:, 1]), 0.9 + 0.2 * motor_u[:, 0])
+        speeds = speeds * factor[:, None]
     return speeds

@@ -77,7 +77,7 @@ class KheperaEnv(dm_env.Environment):
         self._distance = float("nan")
         self._reset_next = True
         self._renderer = None
-        self._render_data = mujoco.MjData(world.model)
+        self._render_data = mujoco.MjData(world.render_model)
         self._scene_option = mujoco.MjvOption()
         # the eight IR rays would hide the robot in a view of the whole arena
         self._scene_option.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = False
@@ -102,6 +102,10 @@ class KheperaEnv(dm_env.Environment):
         speeds = controller.wheel_speeds(np.array([self._paper_action(action)]), self._motor_u)
         self._batch.apply(speeds)
         self._steps += 1
+        if self._batch.unstable[0]:
+            self._reset_next = True
+            raise KhepmjError(f"the physics blew up at step {self._steps} of this episode (MuJoCo reset the "
+                              "simulation): its outcome is not a fitness; reset() starts another")
         previous, self._distance = self._distance, float(self._batch.distance()[0])
         reached = self._distance < self._sim.goal_radius_mm
         last = reached or self._steps >= self._sim.max_steps
@@ -221,7 +225,7 @@ class KheperaEnv(dm_env.Environment):
         """
         if self._batch is None:
             raise KhepmjError("nothing to render yet: call reset() first")
-        model, data = self.world.model, self._render_data
+        model, data = self.world.render_model, self._render_data
         mujoco.mj_setState(model, data, self._batch.state[0], self.world.state_spec)
         mujoco.mj_forward(model, data)
         renderer = self._renderer_for(int(height), int(width))
@@ -240,11 +244,11 @@ class KheperaEnv(dm_env.Environment):
             r.close()
         if height < 1 or width < 1:
             raise KhepmjError(f"image size {height} x {width} must be at least 1 x 1 pixels")
-        vis = self.world.model.vis.global_
+        vis = self.world.render_model.vis.global_
         # only rendering reads the offscreen buffer size, so growing it leaves physics alone
         vis.offwidth, vis.offheight = max(vis.offwidth, width), max(vis.offheight, height)
         try:
-            self._renderer = mujoco.Renderer(self.world.model, height, width)
+            self._renderer = mujoco.Renderer(self.world.render_model, height, width)
         except Exception as exc:  # each OpenGL backend fails its own way
             self._renderer = None
             gl = os.environ.get("MUJOCO_GL", "")

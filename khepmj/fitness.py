@@ -7,6 +7,7 @@ B_MM = 700.0
 C = 0.000016
 D = 14.0
 MAX_STEPS = 2000
+GOAL_RADIUS_MM = 50.0  # not in the paper: the 55 mm robot's centre within 50 mm touches the lamp's 34 mm base
 
 
 def fitness(distance_mm, steps, reached, max_steps: int = MAX_STEPS) -> np.ndarray:

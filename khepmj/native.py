@@ -29,6 +29,7 @@ SOURCE = Path(__file__).with_name("closed_loop.c")
 # no -march=native (a cached build runs on any CPU of its kind) and no fused multiply-adds (plain IEEE sums)
 FLAGS = ["-O2", "-shared", "-fPIC", "-std=c99", "-D_DEFAULT_SOURCE", "-ffp-contract=off", "-fno-fast-math"]
 
+MAX_IR_EDGES = 16  # as closed_loop.c
 _loaded = None  # the library, False once building failed in this process
 _warned = False
 
@@ -41,7 +42,8 @@ class Episodes(ctypes.Structure):
         ("range_adr", ctypes.c_int * 8),
         ("sensor_pos_mm", (ctypes.c_double * 2) * 8), ("sensor_angle", ctypes.c_double * 8),
         ("lamps_mm", ctypes.POINTER(ctypes.c_double)), ("goal_mm", ctypes.c_double * 2),
-        ("ir_curve_mm", ctypes.c_double * 8), ("ir_curve_counts", ctypes.c_double * 8),
+        ("n_ir_edges", ctypes.c_int), ("ir_edges_mm", ctypes.c_double * MAX_IR_EDGES),
+        ("ir_counts", ctypes.c_double * (MAX_IR_EDGES + 1)),
         ("ir_range_mm", ctypes.c_double), ("ir_max", ctypes.c_double), ("ir_dark_levels", ctypes.c_double),
         ("light_dark", ctypes.c_double), ("light_min", ctypes.c_double), ("light_range_mm", ctypes.c_double),
         ("light_half_angle", ctypes.c_double), ("light_depth", ctypes.c_double),
@@ -51,7 +53,7 @@ class Episodes(ctypes.Structure):
         ("key", ctypes.POINTER(ctypes.c_uint64)), ("qpos0", ctypes.POINTER(ctypes.c_double)),
         ("nq", ctypes.c_int),
         ("steps", ctypes.POINTER(ctypes.c_int64)), ("final_xy_m", ctypes.POINTER(ctypes.c_double)),
-        ("path", ctypes.POINTER(ctypes.c_double)),
+        ("path", ctypes.POINTER(ctypes.c_double)), ("unstable", ctypes.POINTER(ctypes.c_int8)),
     ]
 
 
@@ -145,7 +147,8 @@ def _ptr(a: np.ndarray, ctype):
 
 def run_episodes(lib, world, genomes: np.ndarray, genome: np.ndarray, keys: np.ndarray, qpos0: np.ndarray,
                  max_steps: int, goal_radius_mm: float, noisy: bool, threads: int, trajectory: bool):
-    """(steps (n,), final x, y in m (n, 2), free-joint qpos per step (n, max_steps + 1, 7) or None)."""
+    """(steps (n,), final x, y in m (n, 2), free-joint qpos per step (n, max_steps + 1, 7) or None,
+    unstable (n,) bool: MuJoCo reset the simulation)."""
     n = len(genome)
     m = world.model
     arrays = dict(genomes=np.ascontiguousarray(genomes, dtype=np.float64),
@@ -155,6 +158,7 @@ def run_episodes(lib, world, genomes: np.ndarray, genome: np.ndarray, keys: np.n
                   lamps=np.ascontiguousarray(world.lamps_mm, dtype=np.float64))
     steps = np.zeros(n, dtype=np.int64)
     final = np.zeros((n, 2))
+    unstable = np.zeros(n, dtype=np.int8)
     path = np.zeros((n, max_steps + 1, 7)) if trajectory else None
     e = Episodes()
     e.base_qpos, e.substeps, e.nlamp = world.base_qpos, motion.SUBSTEPS, len(world.lamps_mm)
@@ -164,8 +168,9 @@ def run_episodes(lib, world, genomes: np.ndarray, genome: np.ndarray, keys: np.n
     e.sensor_angle[:] = [float(v) for v in world.sensor_angle]
     e.lamps_mm = _ptr(arrays["lamps"], ctypes.c_double)
     e.goal_mm[:] = [float(v) for v in world.goal_mm]
-    e.ir_curve_mm[:] = sensors.IR_CURVE_MM.tolist()
-    e.ir_curve_counts[:] = sensors.IR_CURVE_COUNTS.tolist()
+    e.n_ir_edges = len(sensors.IR_EDGES_MM)
+    e.ir_edges_mm[:e.n_ir_edges] = sensors.IR_EDGES_MM.tolist()
+    e.ir_counts[:e.n_ir_edges + 1] = sensors.IR_COUNTS.tolist()
     e.ir_range_mm, e.ir_max, e.ir_dark_levels = sensors.IR_RANGE_MM, sensors.IR_MAX, sensors.IR_DARK_MAX + 1
     e.light_dark, e.light_min, e.light_range_mm = sensors.LIGHT_DARK, sensors.LIGHT_MIN, sensors.LIGHT_RANGE_MM
     e.light_half_angle, e.light_depth = float(sensors.LIGHT_HALF_ANGLE), sensors.LIGHT_DEPTH
@@ -177,6 +182,7 @@ def run_episodes(lib, world, genomes: np.ndarray, genome: np.ndarray, keys: np.n
     e.qpos0, e.nq = _ptr(arrays["qpos0"], ctypes.c_double), m.nq
     e.steps, e.final_xy_m = _ptr(steps, ctypes.c_int64), _ptr(final, ctypes.c_double)
     e.path = _ptr(path, ctypes.c_double) if trajectory else None
+    e.unstable = _ptr(unstable, ctypes.c_int8)
     error = ctypes.create_string_buffer(1000)
     failed = lib.khepmj_episodes(m._address, n, int(threads), ctypes.byref(e), error, len(error))
     message = error.value.decode(errors="replace")
@@ -184,4 +190,4 @@ def run_episodes(lib, world, genomes: np.ndarray, genome: np.ndarray, keys: np.n
         raise RuntimeError(f"the closed loop could not make a batch of {n} simulations: {message}")
     if failed:
         raise RuntimeError(f"the closed loop failed in {failed} simulation(s): {message}")
-    return steps, final, path
+    return steps, final, path, unstable.astype(bool)

@@ -1,52 +1,91 @@
 """The paper's test: success rate from 100 start points (its Fig. 2), several trials each.
 
-The start points are a 10 x 10 grid at 50, 150, ..., 950 mm in x and y. A grid
-point where the robot does not fit (inside or within 35 mm of an obstacle or wall)
-moves to the nearest free position on the world's 5 mm grid. Headings follow the
-golden angle (point k faces k * 137.5 degrees), so every direction is tested and
-the set is the same for every controller. Trial t of point k uses the noise seed
+The start points are a 10 x 10 grid at 50, 150, ..., 950 mm in x and y. A test start
+must let the robot stand there (its centre 35 mm clear of every obstacle and wall, inside
+the walls) and lie outside the goal radius by GOAL_MARGIN_MM (10 forward steps), so that
+no point is a free success. A grid point that fails moves to the nearest valid position
+of the world's 5 mm grid within its own 100 mm square that keeps MIN_SEPARATION_MM from
+the points already placed; where its square holds none, it takes the valid position
+farthest from all placed points. The 100 points are thus distinct and spread over the
+free space; a layout where they cannot keep MIN_SEPARATION_MM is refused. Headings
+follow the golden angle (point k faces k * 137.5 degrees), so every direction is tested
+and the set is the same for every controller. Trial t of point k uses the noise seed
 derived from (seed, t, k).
 """
 
 import numpy as np
 
+from khepmj.errors import KhepmjError
 from khepmj.noise import derive_seed
-from khepmj.simulator import BatchSimulator, Jobs
+from khepmj.simulator import GOAL_RADIUS_MM, BatchSimulator, Jobs
 from khepmj.world import World
 
 GRID = np.arange(50.0, 1000.0, 100.0)
 GOLDEN_ANGLE = np.pi * (3.0 - np.sqrt(5.0))
+GOAL_MARGIN_MM = 50.0     # beyond the goal radius: at least 10 forward steps to the goal
+MIN_SEPARATION_MM = 10.0  # two forward steps: no two test starts closer
 
 
-def test_points(world: World) -> np.ndarray:
+def test_points(world: World, goal_radius_mm: float = GOAL_RADIUS_MM) -> np.ndarray:
     """The 100 test start points (100, 3): x mm, y mm, heading rad."""
     xs, ys = np.meshgrid(GRID, GRID)
-    pts = np.stack([xs.ravel(), ys.ravel()], -1)
-    free = world.is_free(pts[:, 0], pts[:, 1])
-    for k in np.nonzero(~free)[0]:
-        pts[k] = world.nearest_free(*pts[k])
+    grid = np.stack([xs.ravel(), ys.ravel()], -1)
+    reach = goal_radius_mm + GOAL_MARGIN_MM
+    cells = world.free_cells()
+    cells = cells[np.hypot(*(cells - world.goal_mm).T) >= reach]
+    if len(cells) == 0:
+        raise KhepmjError(f"arena file {world.arena_path}: no free start lies {reach:g} mm or more from the lamp, "
+                          "so there are no test start points")
+    valid = world.is_free(grid[:, 0], grid[:, 1]) & (np.hypot(*(grid - world.goal_mm).T) >= reach)
+    pts = np.where(valid[:, None], grid, np.nan)
+    for k in np.nonzero(~valid)[0]:
+        near = cells[(np.abs(cells - grid[k]) <= 50.0).all(axis=1)]
+        near = near[_gap(near, pts) >= MIN_SEPARATION_MM]
+        if len(near):
+            pts[k] = near[int(np.argmin(np.hypot(*(near - grid[k]).T)))]
+    for k in np.nonzero(np.isnan(pts[:, 0]))[0]:
+        pts[k] = cells[int(np.argmax(_gap(cells, pts)))]
+    placed = pts[:, None, :] - pts[None, :, :]
+    apart = np.hypot(placed[..., 0], placed[..., 1]) + np.diag(np.full(len(pts), np.inf))
+    if apart.min() < MIN_SEPARATION_MM:
+        raise KhepmjError(f"arena file {world.arena_path}: its free space is too small for 100 distinct test "
+                          f"starts {MIN_SEPARATION_MM:g} mm apart (the closest two are {apart.min():.1f} mm)")
     heading = (np.arange(len(pts)) * GOLDEN_ANGLE + np.pi) % (2 * np.pi) - np.pi
     return np.column_stack([pts, heading])
 
 
-def test_jobs(world: World, trials: int, seed: int = 0, genome: int = 0) -> Jobs:
+def _gap(cells: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Distance from each cell to the nearest placed point (rows of pts that are not NaN)."""
+    placed = pts[~np.isnan(pts[:, 0])]
+    if len(placed) == 0:
+        return np.full(len(cells), np.inf)
+    d = cells[:, None, :] - placed[None, :, :]
+    return np.hypot(d[..., 0], d[..., 1]).min(axis=1)
+
+
+def test_jobs(world: World, trials: int, seed: int = 0, genome: int = 0,
+              goal_radius_mm: float = GOAL_RADIUS_MM) -> Jobs:
     """Jobs for `trials` runs of one genome from every test point, trial-major."""
-    pts = test_points(world)
+    pts = test_points(world, goal_radius_mm)
     t, k = np.divmod(np.arange(trials * len(pts)), len(pts))
     seeds = [derive_seed(seed, 7_001, ti, ki) for ti, ki in zip(t, k)]
     return Jobs.make(genome, pts[k, 0], pts[k, 1], pts[k, 2], np.array(seeds, dtype=np.uint64))
 
 
 def success_rate(genome, world: World | None = None, trials: int = 10, seed: int = 0,
-                 simulator: BatchSimulator | None = None, evaluate=None) -> dict:
+                 simulator: BatchSimulator | None = None, evaluate=None,
+                 goal_radius_mm: float | None = None) -> dict:
     """reached / (100 x trials), the per-trial rates and the per-start-point success counts.
 
-    `evaluate(genomes, jobs) -> Outcomes` may replace the local simulator (e.g. a backend).
+    `evaluate(genomes, jobs) -> Outcomes` may replace the local simulator (e.g. a backend);
+    the goal radius is the simulator's, else `goal_radius_mm` (default GOAL_RADIUS_MM).
     """
     if simulator is None and evaluate is None:
         simulator = BatchSimulator(world or World())
     world = world or simulator.world
-    jobs = test_jobs(world, trials, seed)
+    if goal_radius_mm is None:
+        goal_radius_mm = simulator.goal_radius_mm if simulator is not None else GOAL_RADIUS_MM
+    jobs = test_jobs(world, trials, seed, goal_radius_mm=goal_radius_mm)
     run = evaluate or simulator.evaluate
     out = run(np.atleast_2d(genome), jobs)
     reached = out.reached.reshape(trials, -1)
@@ -54,7 +93,7 @@ def success_rate(genome, world: World | None = None, trials: int = 10, seed: int
         "success_rate": float(reached.mean()),
         "per_trial": reached.mean(axis=1).tolist(),
         "per_point": reached.sum(axis=0).astype(int).tolist(),
-        "points": test_points(world).tolist(),
+        "points": test_points(world, goal_radius_mm).tolist(),
         "trials": int(trials),
     }
 

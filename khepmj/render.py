@@ -80,7 +80,7 @@ class TopDownView:
         gl.choose()
         width, height = _check_size(size)
         self.world = world
-        model = world.model
+        model = world.render_model
         # visual-only settings: the off-screen buffer must hold the frame
         model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
         model.vis.global_.offheight = max(model.vis.global_.offheight, height)
@@ -90,10 +90,10 @@ class TopDownView:
 
     def pose(self, x_mm: float, y_mm: float, heading: float) -> None:
         q = self.world.base_qpos
-        self.data.qpos[:] = self.world.model.qpos0  # wheels at 0
+        self.data.qpos[:] = self.world.render_model.qpos0  # wheels at 0
         self.data.qpos[q:q + 3] = (x_mm / 1000.0, y_mm / 1000.0, 0.0)
         self.data.qpos[q + 3:q + 7] = (np.cos(heading / 2), 0.0, 0.0, np.sin(heading / 2))
-        mujoco.mj_kinematics(self.world.model, self.data)
+        mujoco.mj_kinematics(self.world.render_model, self.data)
 
     def frame(self, path: np.ndarray, step: int) -> np.ndarray:
         """The robot at path[step] with its path so far as a trail: (H, W, 3) uint8."""
@@ -159,7 +159,7 @@ def write_grid_png(genome, world: World, path, trials: int = 10, seed: int = 0,
     sim = simulator or BatchSimulator(world)
     result = success_rate(genome, world, trials=trials, seed=seed, simulator=sim)
     picks = (np.arange(GRID_PATHS) * 100) // GRID_PATHS
-    jobs = test_jobs(world, 1, seed).take(picks)  # the noise of trial 0 from these points
+    jobs = test_jobs(world, 1, seed, goal_radius_mm=sim.goal_radius_mm).take(picks)  # trial 0 from these points
     paths = sim.evaluate(np.atleast_2d(genome), jobs, trajectory=True).trajectories
     path.parent.mkdir(parents=True, exist_ok=True)
     save_png(grid_figure(world, result, paths), path)

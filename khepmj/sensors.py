@@ -1,10 +1,11 @@
 """The Khepera Simulator 2.0 sensor models on MuJoCo readings (see docs/MODEL.md).
 
-IR proximity: counts 0..1023 from the rangefinder distance of each sensor, through
-a curve shaped like that simulator's three-ray sum for a wall square to the sensor
-(1023 touching, falling monotonically to 0 at 60 mm). Ambient light: 500 in the
-dark, minus cos(1.5 * angle) * (250 - d) / 250 * 450 for every lamp within 250 mm
-and 60 degrees of the sensor axis, clamped at 50. Noise as in that simulator.
+IR proximity: counts 0..1023 from the rangefinder distance of each sensor, through the
+step curve that simulator's three rays of five sample points give for a wall square to
+the sensor (derived below from its table: 1023 out to 30 mm, then 770, 280, 40, and
+nothing beyond 58 mm). Ambient light: 500 in the dark, minus
+cos(1.5 * angle) * (250 - d) / 250 * 450 for every lamp within 250 mm and 60 degrees of
+the sensor axis, clamped at 50. Noise as in that simulator.
 The evaluator's native loop (khepmj/closed_loop.c) mirrors this module: change both
 (tests/test_simulator.py checks that both give the same outcomes and paths, bit for bit).
 """
@@ -14,12 +15,32 @@ import numpy as np
 from khepmj import noise
 
 IR_MAX = 1023.0
-IR_RANGE_MM = 60.0
-# distance from the sensor (mm) -> counts; the simulator's centre-ray table
-# (900, 750, 650, 160, 40 at 12, 20, 32, 44, 58 mm) plus its two side rays
-# (1023, 800, 600, 400, 60 at 6, 11, 19, 30, 44 mm), clipped and made continuous
-IR_CURVE_MM = np.array([0.0, 6.0, 12.0, 20.0, 30.0, 40.0, 50.0, 60.0])
-IR_CURVE_COUNTS = np.array([1023.0, 1023.0, 1000.0, 880.0, 640.0, 330.0, 110.0, 0.0])
+# Khepera Simulator 2.0's IR rays: (distance ahead of the sensor in mm, counts) of the five
+# sample points of the centre ray and of each of its two side rays (the reference table)
+IR_CENTRE_RAY = ((12.0, 900.0), (20.0, 750.0), (32.0, 650.0), (44.0, 160.0), (58.0, 40.0))
+IR_SIDE_RAY = ((6.0, 1023.0), (11.0, 800.0), (19.0, 600.0), (30.0, 400.0), (44.0, 60.0))
+
+
+def wall_curve(centre=IR_CENTRE_RAY, side=IR_SIDE_RAY, clip=IR_MAX):
+    """The simulator's reading of a wall square to the sensor at distance d, as steps.
+
+    Each ray contributes the value of its first sample point that lies in the wall (the
+    nearest point at or beyond d); centre + 2 x side, clipped. Returns (edges mm, counts):
+    counts[i] for edges[i - 1] < d <= edges[i] (counts[0] for d <= edges[0]; the last
+    count, 0, beyond the last edge).
+    """
+    def first(ray, d):
+        return next((v for at, v in ray if at >= d), 0.0)
+
+    edges = sorted({at for at, _ in centre + side})
+    counts = [min(first(centre, d) + 2 * first(side, d), clip) for d in edges] + [0.0]
+    # merge equal neighbouring steps: an edge is kept only where the reading changes
+    keep = [i for i in range(len(edges)) if counts[i] != counts[i + 1]]
+    return np.array([edges[i] for i in keep]), np.array([counts[i] for i in keep] + [0.0])
+
+
+IR_EDGES_MM, IR_COUNTS = wall_curve()
+IR_RANGE_MM = float(IR_EDGES_MM[-1])  # 58: beyond the last sample point nothing is sensed
 IR_DARK_MAX = 6  # "nothing sensed" reads as a random 0..6
 
 LIGHT_DARK = 500.0
@@ -36,8 +57,8 @@ def ir_counts(distance_mm: np.ndarray, u: np.ndarray | None) -> np.ndarray:
     u: uniforms (B, 8) in [0, 1) for the noise, or None for the noise-free curve.
     """
     d = np.asarray(distance_mm, dtype=float)
-    sensed = (d >= 0.0) & (d < IR_RANGE_MM)
-    counts = np.interp(np.where(sensed, d, IR_RANGE_MM), IR_CURVE_MM, IR_CURVE_COUNTS)
+    sensed = (d >= 0.0) & (d <= IR_RANGE_MM)
+    counts = IR_COUNTS[np.searchsorted(IR_EDGES_MM, np.where(sensed, d, np.inf), side="left")]
     if u is None:
         return np.where(sensed, counts, 0.0)
     noisy = np.minimum(counts * (0.9 + 0.2 * u), IR_MAX)

@@ -20,13 +20,14 @@ from mujoco import batch as mj_batch
 from khepmj import controller, motion, noise, sensors
 from khepmj import native as native_lib
 from khepmj.errors import KhepmjError
-from khepmj.fitness import MAX_STEPS, fitness
+from khepmj.fitness import GOAL_RADIUS_MM, MAX_STEPS, fitness
 from khepmj.workers import Workers
 from khepmj.world import World
 
 SHARD_MIN_JOBS = 8    # below this many jobs per core a batch stays in this process
 NATIVE_CHUNK_JOBS = 128  # jobs per core in one native call (at most ~2.6 s): Ctrl-C is seen between calls
-GOAL_RADIUS_MM = 50.0  # centre of the robot within 50 mm of the lamp: the 55 mm robot touches its 34 mm base
+MAX_STEPS_LIMIT = 2**31 - 1  # the C loop counts steps in an int
+MAX_JUMP_M = 0.1  # no control step moves the robot 100 mm: a larger jump is MuJoCo's reset (as closed_loop.c)
 
 
 @dataclass
@@ -63,7 +64,8 @@ class Jobs:
 @dataclass
 class Outcomes:
     """Per job: distance to the goal when the robot stopped (mm), control steps taken,
-    whether it reached the goal, and (when asked) its path as (steps + 1, 3) arrays of
+    whether it reached the goal, whether its physics blew up (MuJoCo reset it: the job is
+    reported, not scored), and (when asked) its path as (steps + 1, 3) arrays of
     x mm, y mm, heading rad."""
 
     final_distance_mm: np.ndarray
@@ -71,16 +73,23 @@ class Outcomes:
     reached: np.ndarray
     max_steps: int = MAX_STEPS
     trajectories: list | None = field(default=None, repr=False)
+    unstable: np.ndarray | None = None
+
+    def __post_init__(self):
+        if self.unstable is None:
+            self.unstable = np.zeros(len(self.steps), dtype=bool)
 
     @property
     def fitness(self) -> np.ndarray:
-        return fitness(self.final_distance_mm, self.steps, self.reached, self.max_steps)
+        """Eq. (1)-(2) per job; NaN where the physics blew up."""
+        f = fitness(self.final_distance_mm, self.steps, self.reached, self.max_steps)
+        return np.where(self.unstable, np.nan, f)
 
     @classmethod
     def empty(cls, n: int, max_steps: int, trajectory: bool) -> "Outcomes":
         """Zeroed outcomes for n jobs, to be filled in."""
         return cls(np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=bool), max_steps,
-                   [None] * n if trajectory else None)
+                   [None] * n if trajectory else None, np.zeros(n, dtype=bool))
 
     def __len__(self) -> int:
         return len(self.steps)
@@ -88,7 +97,7 @@ class Outcomes:
     def take(self, index) -> "Outcomes":
         trajs = None if self.trajectories is None else [self.trajectories[i] for i in index]
         return Outcomes(self.final_distance_mm[index], self.steps[index], self.reached[index],
-                        self.max_steps, trajs)
+                        self.max_steps, trajs, self.unstable[index])
 
     @staticmethod
     def concatenate(parts) -> "Outcomes":
@@ -98,7 +107,8 @@ class Outcomes:
             trajs = [t for p in parts for t in p.trajectories]
         return Outcomes(np.concatenate([p.final_distance_mm for p in parts]),
                         np.concatenate([p.steps for p in parts]),
-                        np.concatenate([p.reached for p in parts]), parts[0].max_steps, trajs)
+                        np.concatenate([p.reached for p in parts]), parts[0].max_steps, trajs,
+                        np.concatenate([p.unstable for p in parts]))
 
 
 class BatchSimulator:
@@ -114,6 +124,10 @@ class BatchSimulator:
                  noise: bool = True, occlusion: bool = False, native: bool | None = None):
         self.world = world if world is not None else World()
         self.threads = int(threads or os.cpu_count() or 1)
+        if not 1 <= int(max_steps) <= MAX_STEPS_LIMIT:
+            raise KhepmjError(f"max_steps = {max_steps} is out of range (must be 1 to {MAX_STEPS_LIMIT})")
+        if not (np.isfinite(goal_radius_mm) and goal_radius_mm > 0):
+            raise KhepmjError(f"goal_radius_mm = {goal_radius_mm} must be a positive number of mm")
         self.max_steps = int(max_steps)
         self.goal_radius_mm = float(goal_radius_mm)
         self.noise = bool(noise)
@@ -146,9 +160,14 @@ class BatchSimulator:
         self.close()
 
     def check_jobs(self, genomes: np.ndarray, jobs: Jobs) -> None:
-        """Refuse genome indices out of range and starts that overlap obstacles."""
+        """Refuse genome indices out of range, poses that are not finite and starts in obstacles."""
         if len(jobs) and (jobs.genome.min() < 0 or jobs.genome.max() >= len(genomes)):
             raise KhepmjError(f"job genome index out of range 0..{len(genomes) - 1}")
+        finite = np.isfinite(jobs.x_mm) & np.isfinite(jobs.y_mm) & np.isfinite(jobs.heading)
+        if not finite.all():
+            i = int(np.argmin(finite))
+            raise KhepmjError(f"job {i}: start ({jobs.x_mm[i]}, {jobs.y_mm[i]}) mm, heading {jobs.heading[i]} rad "
+                              "is not finite (x, y and heading must be numbers)")
         free = self.world.is_free(jobs.x_mm, jobs.y_mm)
         if not free.all():
             i = int(np.argmin(free))
@@ -180,7 +199,7 @@ class BatchSimulator:
         m, q = self.world.model, self.world.qpos_offset
         qpos0 = self.world.initial_states(jobs.x_mm, jobs.y_mm, jobs.heading)[:, q:q + m.nq]
         try:
-            steps, final_m, paths = native_lib.run_episodes(
+            steps, final_m, paths, unstable = native_lib.run_episodes(
                 self._native, self.world, genomes, jobs.genome, noise.job_keys(jobs.noise_seed), qpos0,
                 self.max_steps, self.goal_radius_mm, self.noise, self.threads, trajectory)
         except RuntimeError as exc:
@@ -188,7 +207,8 @@ class BatchSimulator:
         # distances and headings in numpy, exactly as the numpy loop computes them
         out.final_distance_mm[:] = distance_to(self.world.goal_mm, final_m[:, 0] * 1000.0, final_m[:, 1] * 1000.0)
         out.steps[:] = steps
-        out.reached[:] = out.final_distance_mm < self.goal_radius_mm
+        out.unstable[:] = unstable
+        out.reached[:] = (out.final_distance_mm < self.goal_radius_mm) & ~unstable
         if trajectory:
             for i in range(n):
                 out.trajectories[i] = np.stack(poses(paths[i, :steps[i] + 1], 0), -1)
@@ -247,6 +267,7 @@ class LockstepBatch:
         self._physics.forward()  # the sensors at the start
         self._ids = np.arange(len(jobs), dtype=np.int32)
         self.ranges = self._sensordata[:, self.world.rangefinder_adr]
+        self.unstable = np.zeros(len(jobs), dtype=bool)
         self.pose()
 
     @property
@@ -254,6 +275,11 @@ class LockstepBatch:
         """Full-physics states (A, nstate) of the active robots (time, qpos, qvel)."""
         ids = self._ids
         return np.concatenate([self._time[ids].reshape(len(ids), -1), self._qpos[ids], self._qvel[ids]], axis=1)
+
+    def _clock(self):
+        """(time (A,), base x y in m (A, 2)) of the active robots, for blew_up."""
+        q = self.world.base_qpos
+        return self._time[self._ids].reshape(-1), self._qpos[self._ids][:, q:q + 2]
 
     def pose(self):
         self.x, self.y, self.heading = poses(self._qpos[self._ids], self.world.base_qpos)
@@ -266,13 +292,14 @@ class LockstepBatch:
 
     def finished(self, step, goal_radius, max_steps):
         self.dist = self.distance()
-        return (self.dist < goal_radius) | (step >= max_steps)
+        return self.unstable | (self.dist < goal_radius) | (step >= max_steps)
 
     def record(self, done, out: Outcomes, step, paths):
         idx = self.index[done]
         out.final_distance_mm[idx] = self.dist[done]
         out.steps[idx] = step
-        out.reached[idx] = self.dist[done] < self.sim.goal_radius_mm
+        out.unstable[idx] = self.unstable[done]
+        out.reached[idx] = (self.dist[done] < self.sim.goal_radius_mm) & ~self.unstable[done]
         if paths is not None:
             for i in idx:
                 out.trajectories[i] = paths[i, :step + 1].copy()
@@ -280,7 +307,7 @@ class LockstepBatch:
     def compact(self, keep) -> bool:
         if not keep.any():
             return False
-        for name in ("index", "_ids", "w_in", "w_out", "keys", "ranges", "x", "y", "heading"):
+        for name in ("index", "_ids", "w_in", "w_out", "keys", "ranges", "x", "y", "heading", "unstable"):
             setattr(self, name, getattr(self, name)[keep])
         return True
 
@@ -298,10 +325,20 @@ class LockstepBatch:
     def apply(self, wheel_speeds):
         """One control step of physics with these wheel speed targets (A, 2) in rad/s."""
         self._ctrl[self._ids] = wheel_speeds
+        before = self._clock()
         self._physics.step(self._ids, nstep=motion.SUBSTEPS)
         # the sensors of the state the step started from, as mj_step (and rollout) record them
         self.ranges = self._sensordata[np.ix_(self._ids, self.world.rangefinder_adr)]
+        self.unstable = blew_up(before, self._clock())
         self.pose()
+
+
+def blew_up(before, after) -> np.ndarray:
+    """Where MuJoCo reset a simulation during a control step: its time did not advance or the
+    robot jumped more than MAX_JUMP_M (both given as (time (A,), base x y in m (A, 2)))."""
+    (t0, xy0), (t1, xy1) = before, after
+    jump_ok = (np.abs(xy1 - xy0) <= MAX_JUMP_M).all(axis=1)
+    return ~(t1 > t0) | ~jump_ok
 
 
 def poses(qpos: np.ndarray, q: int):

@@ -5,6 +5,7 @@ plain layout a user can edit). Units here: MuJoCo's metres inside the model,
 millimetres at every method of World.
 """
 
+import copy
 from pathlib import Path
 
 import mujoco
@@ -13,6 +14,7 @@ from dm_control import mjcf
 
 from khepmj import motion
 from khepmj.errors import KhepmjError
+from khepmj.fitness import GOAL_RADIUS_MM
 from khepmj.geometry import Footprints
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -27,6 +29,10 @@ START_CLEARANCE_MM = 35.0
 GRID_MM = 5.0
 ARENA_MEMORY = "256K"  # mjData arena: contacts and constraints of one small robot
 N_SENSORS = 8
+# colours for walls and obstacles an arena gives none of its own (those of arena/paper.xml)
+WALL_RGBA = (0.45, 0.32, 0.22, 1.0)
+OBSTACLE_RGBA = (0.55, 0.40, 0.28, 1.0)
+DEFAULT_GEOM_RGBA = (0.5, 0.5, 0.5, 1.0)  # MuJoCo's, for a geom without rgba or material
 
 
 def resolve_arena(arena) -> Path:
@@ -67,6 +73,8 @@ class World:
         self.footprints = _footprints(self.model, self._robot_bodies, self.arena_path)
         self._grid_origin, self._inside = _enclosed_cells(self.footprints, self.arena_path)
         self._check_free_space()
+        self._visual_rgba = self._hide_visual_geoms()
+        self._render_model = None
 
     # --- robot -------------------------------------------------------------------
     def _read_robot(self):
@@ -110,7 +118,10 @@ class World:
             )
         lamps.sort(key=lambda i: names[i] != "lamp")  # the goal first
         self.lamp_names = tuple(names[i] for i in lamps)
-        self.lamps_mm = np.array([m.site_pos[i][:2] * 1000.0 for i in lamps])
+        # world positions: a lamp may sit in a body of the arena (site_pos is its offset there)
+        data = mujoco.MjData(m)
+        mujoco.mj_kinematics(m, data)
+        self.lamps_mm = np.array([data.site_xpos[i][:2] * 1000.0 for i in lamps])
         self.goal_mm = self.lamps_mm[0]
 
     # --- free space --------------------------------------------------------------
@@ -178,8 +189,52 @@ class World:
                 f"arena file {self.arena_path}: no free space for a {2 * ROBOT_RADIUS_MM:g} mm robot "
                 "inside the walls"
             )
-        if not bool(self.inside(*self.goal_mm)):
-            raise KhepmjError(f"arena file {self.arena_path}: the lamp lies outside the walls")
+        self.check_goal(self.goal_mm, "the lamp")
+
+    def check_goal(self, goal_mm, what: str = "the lamp", goal_radius_mm: float | None = None) -> None:
+        """Refuse a goal the robot cannot reach: outside the walls, or with no free start within the
+        goal radius (inside or too close to an obstacle, or in a closed room the robot does not fit:
+        a free cell near the goal is a start that connects to it)."""
+        radius = GOAL_RADIUS_MM if goal_radius_mm is None else float(goal_radius_mm)
+        x, y = float(goal_mm[0]), float(goal_mm[1])
+        where = f"{what} at ({x:g}, {y:g}) mm"
+        if not (np.isfinite([x, y]).all() and bool(self.inside(x, y))):
+            raise KhepmjError(f"arena file {self.arena_path}: {where} lies outside the walls")
+        cells = self._free_cells
+        close = np.hypot(cells[:, 0] - x, cells[:, 1] - y) < radius
+        if not close.any():
+            near = self.footprints.nearest([x, y])
+            raise KhepmjError(f"arena file {self.arena_path}: {where} is inside or too close to '{near}': the "
+                              f"robot's centre (35 mm clear of obstacles) never comes within {radius:g} mm of it")
+
+    # --- rendering ---------------------------------------------------------------
+    def _hide_visual_geoms(self) -> dict:
+        """Make the arena's purely visual geoms (contype = conaffinity = 0) invisible to the IR
+        rays (MuJoCo's rays skip a geom whose colour is transparent); render_model shows them."""
+        m, hidden = self.model, {}
+        for g in range(m.ngeom):
+            if int(m.geom_bodyid[g]) in self._robot_bodies or m.geom_contype[g] or m.geom_conaffinity[g]:
+                continue
+            hidden[g] = (int(m.geom_matid[g]), m.geom_rgba[g].copy())
+            m.geom_matid[g] = -1
+            m.geom_rgba[g, 3] = 0.0
+        return hidden
+
+    @property
+    def render_model(self) -> mujoco.MjModel:
+        """The model to draw: visual geoms shown, and walls and obstacles that have no colour
+        of their own in the colours of the project's arenas (an arena's own colours win)."""
+        if self._render_model is None:
+            m = copy.deepcopy(self.model)
+            for g, (matid, rgba) in self._visual_rgba.items():
+                m.geom_matid[g], m.geom_rgba[g] = matid, rgba
+            for g in range(m.ngeom):
+                plain = m.geom_matid[g] < 0 and np.allclose(m.geom_rgba[g], DEFAULT_GEOM_RGBA)
+                arena = int(m.geom_bodyid[g]) not in self._robot_bodies
+                if plain and arena and m.geom_type[g] != mujoco.mjtGeom.mjGEOM_PLANE:
+                    m.geom_rgba[g] = WALL_RGBA if (m.geom(g).name or "").startswith("wall") else OBSTACLE_RGBA
+            self._render_model = m
+        return self._render_model
 
     # --- states ------------------------------------------------------------------
     def initial_states(self, x_mm, y_mm, heading) -> np.ndarray:
@@ -292,7 +347,8 @@ def _enclosed_cells(fp: Footprints, arena_path):
     origin = np.array(extent[:2]) - 4 * GRID_MM
     shape = (int(np.ceil((extent[3] - origin[1]) / GRID_MM)) + 4,
              int(np.ceil((extent[2] - origin[0]) / GRID_MM)) + 4)
-    blocked = fp.occupancy(GRID_MM, origin, shape)
+    # inflated by half a cell diagonal, so that a wall thinner than a cell still closes the grid
+    blocked = fp.occupancy(GRID_MM, origin, shape, inflate_mm=GRID_MM * np.sqrt(0.5))
     outside = _flood(~blocked, (0, 0))
     inside = ~outside  # obstacle interiors count as inside; is_free excludes them by clearance
     if not (inside & ~blocked).any():

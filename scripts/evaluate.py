@@ -56,7 +56,7 @@ def main(argv=None):
     backend = make_backend(args.backend, SimulatorSettings(str(world.arena_path), max_steps, goal, noise, occl),
                            args.threads, args.ray_address, world)
     try:
-        res = success_rate(genome, world, args.trials, args.seed, evaluate=backend.evaluate)
+        res = success_rate(genome, world, args.trials, args.seed, evaluate=backend.evaluate, goal_radius_mm=goal)
     finally:
         backend.close()
     print(f"success_rate {res['success_rate']:.3f} over {args.trials} trials x 100 start points "

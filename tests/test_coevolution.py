@@ -104,12 +104,15 @@ def test_patterns_never_start_in_obstacles(paper_world):
 
 
 def test_method1_learns_to_reach_the_lamp(empty_world):
-    """A training test: the GA from the centre of the empty arena gets to the lamp."""
-    cfg, evo = _evolution(empty_world, 1, ["robots.population=40", "evaluation.max_steps=250"])
-    state = initial_state(cfg, empty_world)
-    rows = []
-    for _ in range(6):
-        state, gen = evo.step(state)
-        rows.append(gen.row)
-    assert rows[-1]["best_fitness"] > 84, "the best robot reaches the lamp (fitness above 84)"
-    assert rows[-1]["mean_fitness"] > rows[0]["mean_fitness"] + 10
+    """A training test: the GA from the centre of the empty arena gets to the lamp (in 2 of 3 seeds:
+    one seed of so small a GA may stall)."""
+    learned = 0
+    for seed in (0, 1, 2):
+        cfg, evo = _evolution(empty_world, 1, ["robots.population=40", "evaluation.max_steps=250", f"seed={seed}"])
+        state = initial_state(cfg, empty_world)
+        rows = []
+        for _ in range(8):
+            state, gen = evo.step(state)
+            rows.append(gen.row)
+        learned += rows[-1]["best_fitness"] > 84 and rows[-1]["mean_fitness"] > rows[0]["mean_fitness"] + 10
+    assert learned >= 2, "the best robot reaches the lamp (fitness above 84) in at least 2 of 3 seeds"

@@ -28,8 +28,18 @@ def _world(name: str) -> Path:
 def _convert(name: str, **kw) -> ksworld.Conversion:
     world = ksworld.read_world(_world(name))
     if not world.of_kind("lamp") and "lamp_mm" not in kw:
-        kw["lamp_mm"] = (500.0, 500.0)
+        kw["lamp_mm"] = _open_point(world)
     return ksworld.convert(world, f"ks-{name}", **kw)
+
+
+def _open_point(world) -> tuple[float, float]:
+    """The point nearest the centre with 40 mm of clearance: a lamp the robot can reach."""
+    fp, _ = ksworld.footprints(world)
+    xs, ys = np.meshgrid(np.arange(100.0, 901.0, 10.0), np.arange(100.0, 901.0, 10.0))
+    pts = np.stack([xs.ravel(), ys.ravel()], -1)
+    pts = pts[fp.distance(pts) >= 40.0]
+    best = pts[np.argmin(np.hypot(*(pts - 500.0).T))]
+    return float(best[0]), float(best[1])
 
 
 def test_the_fourteen_worlds_are_there():

@@ -56,3 +56,39 @@ def test_walls_stop_the_robot_upright(empty_world):
     w, x, y, z = batch.state[0, q + 3:q + 7]
     up_z = 1 - 2 * (x * x + y * y)
     assert up_z > 0.95, "not tipped over"
+
+
+def _noisy_poses(world, action, start, robots=100, steps=120, settle=20):
+    """Poses (steps - settle + 1, robots, 3) of robots holding one action with the paper's motor noise."""
+    from khepmj import noise
+
+    sim = BatchSimulator(world, threads=1, noise=True)
+    jobs = Jobs.make(0, *start, np.arange(robots))
+    w_in, w_out = controller.split(np.zeros((1, controller.GENOME_LENGTH)))
+    batch = LockstepBatch(sim, w_in[[0] * robots], w_out[[0] * robots], jobs)
+    keys = noise.job_keys(jobs.noise_seed)
+    poses = [batch.pose_array()]
+    for s in range(steps):
+        u = noise.uniform(keys, np.full(robots, s))[:, noise.MOTOR_CHANNELS]
+        batch.apply(controller.wheel_speeds(np.full(robots, action), u))
+        poses.append(batch.pose_array())
+    return np.array(poses)[settle:]
+
+
+@pytest.mark.parametrize("action,start,ref_sd", [
+    # KS scales a translation by U[0.9, 1.1]: sd 5 x 0.2 / sqrt 12 = 0.289 mm of a 5 mm step
+    (motion.FORWARD, (150.0, 500.0, 0.0), 5.0 * 0.2 / np.sqrt(12)),
+    # and a turn by the mean of two U[0.95, 1.05]: sd 0.2 x 0.1 / sqrt 24 = 0.0041 rad of 0.2 rad
+    (motion.TURN_LEFT, (500.0, 500.0, 0.0), 0.2 * 0.1 / np.sqrt(24)),
+])
+def test_motor_noise_has_the_reference_spreads(empty_world, action, start, ref_sd):
+    """10,000 noisy steps (100 robots x 100 once moving): the robot's inertia smooths each
+    step's factor into the next, so a single step varies less than KS's (measured about 0.65 of
+    it) while the drift over 10 steps has KS's spread (sd of a sum of 10 independent factors)."""
+    poses = _noisy_poses(empty_world, action, start)
+    track = poses[..., 0] if action == motion.FORWARD else np.unwrap(poses[..., 2], axis=0)
+    one = np.diff(track, axis=0)
+    ten = (track[10:] - track[:-10])[::10]
+    assert one.size == 10_000
+    assert 0.5 * ref_sd < one.std() < 1.1 * ref_sd
+    assert ten.std() == pytest.approx(np.sqrt(10) * ref_sd, rel=0.2)

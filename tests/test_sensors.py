@@ -15,25 +15,45 @@ def _readings(world, x, y, heading, noisy=False, step=0):
     return batch.readings(step)
 
 
-def test_ir_against_a_wall_falls_monotonically(empty_world):
+def _reference_wall_reading(gap_mm: float) -> float:
+    """Khepera Simulator 2.0's IR reading for a wall square to the sensor, recomputed here from
+    its table (docs reference): each of the three rays adds the value of its first sample
+    point that lies in the wall; the sum is clipped at 1023."""
+    centre = [(12, 900), (20, 750), (32, 650), (44, 160), (58, 40)]
+    side = [(6, 1023), (11, 800), (19, 600), (30, 400), (44, 60)]
+
+    def ray(points):
+        inside = [v for at, v in points if at >= gap_mm]
+        return inside[0] if inside else 0
+
+    return min(ray(centre) + 2 * ray(side), 1023)
+
+
+def test_ir_curve_is_the_reference_table():
+    # the table's own levels: 1023 to 30 mm, then 770, 280 and 40, nothing beyond 58 mm
+    assert sensors.IR_EDGES_MM.tolist() == [30.0, 32.0, 44.0, 58.0]
+    assert sensors.IR_COUNTS.tolist() == [1023.0, 770.0, 280.0, 40.0, 0.0]
+    gaps = np.linspace(0.0, 70.0, 701)
+    expected = [_reference_wall_reading(g) for g in gaps]
+    assert sensors.ir_counts(gaps[None, :], None)[0].tolist() == expected
+
+
+def test_ir_against_a_wall_at_ten_distances(empty_world):
     # front sensors (2, 3) facing the east wall (inner face at x = 1000 mm), site 24.5 mm ahead
-    gaps = np.array([2.0, 5.0, 10.0, 20.0, 30.0, 40.0, 50.0, 58.0, 70.0, 90.0])
+    gaps = np.array([2.0, 10.0, 20.0, 29.0, 31.0, 35.0, 43.0, 50.0, 57.0, 70.0])
     x = 1000.0 - 24.5 - gaps
     ir, _, _ = _readings(empty_world, x, np.full_like(x, 500.0), np.zeros_like(x))
-    front = ir[:, 2]
-    assert front[0] > 1000, "about 1023 touching"
-    assert np.all(np.diff(front) <= 0), "monotone"
-    assert front[-3] < 100 and front[-1] == 0, "near 0 by about 60 mm"
+    assert ir[:, 2].tolist() == [_reference_wall_reading(g) for g in gaps]
     assert ir[:, 6].max() == 0, "the back sensors see nothing"
 
 
 def test_ir_noise_shape(empty_world):
     ir, _, _ = _readings(empty_world, np.full(200, 500.0), np.full(200, 500.0), np.zeros(200), noisy=True)
     assert ir.min() >= 0 and ir.max() <= 6, "nothing in range reads 0..6"
-    x = np.full(200, 1000.0 - 24.5 - 20.0)
+    x = np.full(200, 1000.0 - 24.5 - 36.0)
     ir, _, _ = _readings(empty_world, x, np.full(200, 500.0), np.zeros(200), noisy=True)
-    clean = np.interp(20.0, sensors.IR_CURVE_MM, sensors.IR_CURVE_COUNTS)
-    assert ir[:, 2].min() >= 0.9 * clean - 1 and ir[:, 2].max() <= 1.1 * clean + 1
+    clean = _reference_wall_reading(36.0)
+    assert ir[:, 2].min() >= 0.9 * clean - 1e-9 and ir[:, 2].max() <= 1.1 * clean + 1e-9
     assert ir[:, 2].std() > 10
 
 
