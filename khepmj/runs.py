@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from khepmj.coevolution import LOG_COLUMNS, Generation, State
+from khepmj.coevolution import LOG_COLUMNS, Evolution, Generation, State, initial_state
 from khepmj.errors import KhepmjError
 
 CONFIG = "config.yaml"
@@ -132,3 +132,21 @@ class RunDir:
             raise KhepmjError(f"{self.path}: no {BEST} yet (the run has not finished a generation)")
         with np.load(path, allow_pickle=False) as a:
             return a["genome"]
+
+
+def open_state(rundir: RunDir, cfg, world) -> State:
+    """Where a run stands: its last checkpoint (log rows past it dropped), or generation 0."""
+    state = rundir.load_checkpoint() or initial_state(cfg, world)
+    rundir.truncate(state.generation)
+    return state
+
+
+def evolve(cfg, world, rundir: RunDir, state: State, evaluate, on_generation=None) -> State:
+    """Generations up to cfg.generations, each saved before the next starts; on_generation(row) after each."""
+    evolution = Evolution(cfg, world, evaluate)
+    while state.generation < cfg.generations:
+        state, gen = evolution.step(state)
+        rundir.save(state, gen)
+        if on_generation is not None:
+            on_generation(gen.row)
+    return state

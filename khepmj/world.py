@@ -35,13 +35,24 @@ def resolve_arena(arena) -> Path:
         return DEFAULT_ARENA
     path = Path(arena)
     if not path.exists() and not path.is_absolute():
-        for candidate in (ARENA_DIR / path, ARENA_DIR / f"{path}.xml"):
+        # ROOT / path: a run's config.yaml stores arenas of this checkout relative to its root
+        for candidate in (ARENA_DIR / path, ARENA_DIR / f"{path}.xml", ROOT / path):
             if candidate.exists():
                 return candidate
     if not path.exists():
         names = ", ".join(sorted(p.stem for p in ARENA_DIR.glob("*.xml")))
         raise KhepmjError(f"arena file {arena} not found (give a path or one of: {names})")
     return path
+
+
+def arena_ref(arena) -> str:
+    """How a config records an arena: relative to the repository root when it lies inside it
+    (a fresh clone elsewhere still finds it), else absolute."""
+    path = resolve_arena(arena).resolve()
+    try:
+        return path.relative_to(ROOT).as_posix()
+    except ValueError:
+        return str(path)
 
 
 class World:

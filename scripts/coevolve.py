@@ -34,7 +34,7 @@ def parse(argv=None):
 def resolve(args):
     from khepmj import config
     from khepmj.errors import KhepmjError
-    from khepmj.world import resolve_arena
+    from khepmj.world import arena_ref
 
     sets = list(args.set)
     for key, value in (("arena", args.arena), ("generations", args.generations), ("seed", args.seed),
@@ -44,7 +44,7 @@ def resolve(args):
             sets.append(f"{key}={value}")
     if args.resume is None:
         cfg, _ = config.load(args.method, args.config, sets, args.preset)
-        cfg.arena = str(resolve_arena(cfg.arena).resolve())
+        cfg.arena = arena_ref(cfg.arena)
         return cfg, None
     from khepmj.runs import RunDir
 
@@ -54,7 +54,7 @@ def resolve(args):
     if args.method is not None or args.config is not None or args.preset is not None or sets:
         given, _ = config.load(args.method or cfg.method, args.config, sets, args.preset)
         if args.arena is not None:
-            given.arena = str(resolve_arena(given.arena).resolve())
+            given.arena = arena_ref(given.arena)
         else:
             given.arena = cfg.arena
         a, b = _flat(cfg.to_dict()), _flat(given.to_dict())
@@ -83,9 +83,8 @@ def main(argv=None):
 
     from khepmj import plots
     from khepmj.backends import SimulatorSettings, make_backend
-    from khepmj.coevolution import Evolution, initial_state
     from khepmj.progress import Progress
-    from khepmj.runs import RunDir, default_dir
+    from khepmj.runs import RunDir, default_dir, evolve, open_state
     from khepmj.world import World
 
     world = World(cfg.arena)
@@ -93,25 +92,18 @@ def main(argv=None):
         world.check_start(*cfg.coevolution.fixed_start[:2], "coevolution.fixed_start")
     if rundir is None:
         rundir = RunDir.create(args.out or default_dir(cfg.method), cfg.to_dict())
-        state = initial_state(cfg, world)
-    else:
-        state = rundir.load_checkpoint() or initial_state(cfg, world)
-        rundir.truncate(state.generation)
+    state = open_state(rundir, cfg, world)
     ev = cfg.evaluation
     settings = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise, ev.occlusion)
     backend = make_backend(cfg.run.backend, settings, cfg.run.threads, cfg.run.ray_address, world,
                            cfg.run.ray_actors)
-    evolution = Evolution(cfg, world, backend.evaluate)
     progress = Progress(cfg.generations, state.generation, enabled=not args.no_progress)
     print(f"method {cfg.method} ({cfg.coevolution.scheme}), {cfg.robots.population} robots, "
           f"{cfg.patterns.population} patterns, {cfg.generations} generations -> {rundir.path}",
           file=sys.stderr)
     t0 = time.perf_counter()
     try:
-        while state.generation < cfg.generations:
-            state, gen = evolution.step(state)
-            rundir.save(state, gen)
-            progress.update(gen.row)
+        state = evolve(cfg, world, rundir, state, backend.evaluate, progress.update)
     finally:
         progress.close()
         backend.close()
