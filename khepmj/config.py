@@ -105,6 +105,17 @@ PRESETS = {
 }
 
 
+def flatten(d: dict, prefix: str = "") -> dict:
+    """{'robots': {'population': 8}} -> {'robots.population': 8}."""
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(flatten(v, f"{prefix}{k}."))
+        else:
+            out[prefix + k] = v
+    return out
+
+
 def read_yaml(path: Path) -> dict:
     try:
         text = Path(path).read_text()

@@ -57,7 +57,7 @@ def resolve(args):
             given.arena = arena_ref(given.arena)
         else:
             given.arena = cfg.arena
-        a, b = _flat(cfg.to_dict()), _flat(given.to_dict())
+        a, b = config.flatten(cfg.to_dict()), config.flatten(given.to_dict())
         differ = [k for k in a if a[k] != b.get(k) and not k.startswith("run.") and k != "generations"]
         if differ:
             k = differ[0]
@@ -65,16 +65,6 @@ def resolve(args):
                               f"(run: {a[k]!r}, given: {b[k]!r}); resume with the run's own config")
         cfg.generations, cfg.run = given.generations, given.run
     return cfg, rundir
-
-
-def _flat(d, prefix=""):
-    out = {}
-    for k, v in d.items():
-        if isinstance(v, dict):
-            out.update(_flat(v, f"{prefix}{k}."))
-        else:
-            out[prefix + k] = v
-    return out
 
 
 def main(argv=None):

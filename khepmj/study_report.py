@@ -1,0 +1,250 @@
+"""A study's report from its cells' files alone: summary.csv, methods.csv, claims.csv, report.md, figures.
+
+Nothing in report.md depends on when or where it was written (no timestamps, no absolute
+paths, fixed float formats, seeded bootstraps): `--report` rewrites it byte for byte.
+Cells simulated by different code (different fingerprints) never share a table.
+"""
+
+import csv
+import io
+import math
+from pathlib import Path
+
+import numpy as np
+
+from khepmj import stats
+from khepmj.errors import KhepmjError
+from khepmj.runs import RunDir, atomic_write
+from khepmj.study import CELL, STUDY, SUCCESS, finished_cells, load_definition, read_json
+
+SHARP_DROP = 0.2  # a generation whose population mean fitness falls more than 20 % below the previous one
+SUMMARY_COLUMNS = ("method", "seed", "success_rate", "generations", "evaluations", "wall_seconds", "sharp_drops",
+                   "nn_distance_mm", "best_fitness", "fingerprint")
+# the paper's Tables 1 and 2 (success rates in %); its Table 3 (methods 6-8) is not in our copy
+PAPER = {1: (36.3, 52), 2: (64.9, 79), 3: (56.4, 64), 4: (67.3, 84), 5: (68.5, 87)}
+NAMES = {1: "GA, fixed start", 2: "GA, random start", 3: "standard co-evolution", 4: "3 + sharing",
+         5: "4 + inter-generation fitness", 6: "modified co-evolution", 7: "6 + sharing",
+         8: "7 + inter-generation fitness"}
+# (claim, measure, first, second, sense): the paper says measure(first) > or >= measure(second)
+CLAIMS = (
+    ("method 3 is below method 2 (co-evolution alone does not beat the GA with random starts)", "success", 2, 3, ">"),
+    ("fitness sharing helps the standard co-evolution", "success", 4, 3, ">"),
+    ("fitness sharing helps the modified co-evolution", "success", 7, 6, ">"),
+    ("inter-generation fitness helps (standard)", "success", 5, 4, ">="),
+    ("inter-generation fitness helps (modified)", "success", 8, 7, ">="),
+    ("inter-generation fitness stabilises the run: fewer sharp drops (standard)", "sharp_drops", 4, 5, ">"),
+    ("inter-generation fitness stabilises the run: fewer sharp drops (modified)", "sharp_drops", 7, 8, ">"),
+    ("the modified co-evolution is at least as good as the standard one", "success", 6, 3, ">="),
+    ("the modified co-evolution is at least as good as the standard one (+ sharing)", "success", 7, 4, ">="),
+    ("the modified co-evolution is at least as good as the standard one (+ sharing, + inter-generation)",
+     "success", 8, 5, ">="),
+    ("fitness sharing spreads the patterns (standard)", "nn_distance_mm", 4, 3, ">"),
+    ("fitness sharing spreads the patterns (modified)", "nn_distance_mm", 7, 6, ">"),
+)
+MEASURES = {"success": "success rate (%)", "sharp_drops": "sharp drops per run",
+            "nn_distance_mm": "nearest-neighbour distance of the last patterns (mm)"}
+
+
+def sharp_drops(mean_fitness: np.ndarray) -> int:
+    prev, cur = mean_fitness[:-1], mean_fitness[1:]
+    return int((cur < prev - SHARP_DROP * np.abs(prev)).sum())
+
+
+def nearest_neighbour_mm(patterns: np.ndarray) -> float:
+    """Mean distance from each pattern to its nearest other one (NaN for fewer than two)."""
+    if len(patterns) < 2:
+        return math.nan
+    d = np.hypot(*(patterns[:, None, :2] - patterns[None, :, :2]).transpose(2, 0, 1))
+    np.fill_diagonal(d, np.inf)
+    return float(d.min(axis=1).mean())
+
+
+def load_cells(root: Path) -> list:
+    cells = []
+    for method, seed, path in finished_cells(root):
+        run = RunDir(path)
+        log = run.log()
+        last = [r for r in run.patterns() if log and int(r["generation"]) == int(log[-1]["generation"])]
+        pats = np.array([[float(r["x_mm"]), float(r["y_mm"]), float(r["heading"])] for r in last]).reshape(-1, 3)
+        prov = read_json(path / CELL) if (path / CELL).is_file() else {}
+        cells.append({
+            "method": method, "seed": seed, "name": path.name,
+            "success_rate": float(read_json(path / SUCCESS)["success_rate"]),
+            "generations": len(log),
+            "evaluations": sum(int(r["evaluations"]) for r in log),
+            "evaluations_per_generation": int(log[0]["evaluations"]) if log else 0,
+            "wall_seconds": sum(float(r["wall_seconds"]) for r in log),
+            "mean_fitness": np.array([float(r["mean_fitness"]) for r in log]),
+            "best_series": np.array([float(r["best_fitness"]) for r in log]),
+            "best_fitness": float(log[-1]["best_fitness"]) if log else math.nan,
+            "patterns": pats, "nn_distance_mm": nearest_neighbour_mm(pats),
+            "fingerprint": prov.get("fingerprint"), "git_commit": prov.get("git_commit"),
+            "khepmj": prov.get("khepmj"), "mujoco": prov.get("mujoco"), "loop": prov.get("loop"),
+        })
+        cells[-1]["sharp_drops"] = sharp_drops(cells[-1]["mean_fitness"])
+    return cells
+
+
+def check_fingerprints(cells: list) -> None:
+    groups = {}
+    for c in cells:
+        groups.setdefault(c["fingerprint"], []).append(c["name"])
+    if len(groups) > 1:
+        parts = "; ".join(f"fingerprint {fp}: {', '.join(names)}" for fp, names in sorted(groups.items(), key=str))
+        raise KhepmjError(f"cells simulated differently cannot share a table ({parts}); "
+                          "rerun the odd cells with one checkout, or report them as separate studies")
+
+
+def _f(v, digits: int) -> str:
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return ""
+    text = f"{v:.{digits}f}"
+    return text.lstrip("-") if float(text) == 0 else text  # no "-0.00"
+
+
+def _csv(header, rows) -> bytes:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    w.writerows(rows)
+    return buf.getvalue().encode()
+
+
+def method_rows(cells: list) -> list:
+    rows = []
+    for m in sorted({c["method"] for c in cells}):
+        mine = [c for c in cells if c["method"] == m]
+        rates = [c["success_rate"] for c in mine]
+        mean, lo, hi = stats.bootstrap_mean(rates, key=(m,))
+        rows.append({"method": m, "runs": len(mine), "mean": mean, "ci_low": lo, "ci_high": hi,
+                     "best": max(rates), "worst": min(rates),
+                     "mean_wall_seconds": sum(c["wall_seconds"] for c in mine) / len(mine),
+                     "evaluations_per_generation": mine[0]["evaluations_per_generation"]})
+    return rows
+
+
+def claim_rows(cells: list) -> list:
+    rows = []
+    for k, (text, measure, first, second, sense) in enumerate(CLAIMS, 1):
+        scale = 100.0 if measure == "success" else 1.0
+        key = "success_rate" if measure == "success" else measure
+        x = [scale * c[key] for c in cells if c["method"] == first and not math.isnan(c[key])]
+        y = [scale * c[key] for c in cells if c["method"] == second and not math.isnan(c[key])]
+        row = {"claim": k, "text": text, "measure": measure, "first": first, "second": second, "sense": sense,
+               "runs": f"{len(x)} / {len(y)}", "effect": None, "ci_low": None, "ci_high": None, "p": None}
+        if not x or not y:
+            row["verdict"] = "not run"
+        else:
+            effect, lo, hi = stats.bootstrap_difference(x, y, key=(100 + k,))
+            p = stats.mann_whitney_greater(x, y)[1]
+            p_reverse = stats.mann_whitney_greater(y, x)[1]
+            row.update(effect=effect, ci_low=lo, ci_high=hi, p=p)
+            row["verdict"] = ("confirmed" if lo > 0 and p < 0.05 else
+                              "refuted" if hi < 0 and p_reverse < 0.05 else "not shown at this number of runs")
+        if first >= 6 and second <= 5 and measure == "success":
+            ev = {m: [c["evaluations_per_generation"] for c in cells if c["method"] == m] for m in (first, second)}
+            if ev[first] and ev[second] and ev[second][0]:
+                row["text"] += f", at {100 * ev[first][0] / ev[second][0]:.0f} % of the evaluations"
+        rows.append(row)
+    return rows
+
+
+def write_report(root, figures: bool = True) -> Path:
+    """Write summary.csv, methods.csv, claims.csv, report.md (and the figures) into the study root."""
+    root = Path(root)
+    if not (root / STUDY).is_file():
+        raise KhepmjError(f"--report {root}: not a study folder (no {STUDY})")
+    d = load_definition(root)
+    cells = load_cells(root)
+    check_fingerprints(cells)
+    atomic_write(root / "summary.csv", _csv(SUMMARY_COLUMNS, [
+        [c["method"], c["seed"], _f(c["success_rate"], 4), c["generations"], c["evaluations"],
+         _f(c["wall_seconds"], 2), c["sharp_drops"], _f(c["nn_distance_mm"], 2), _f(c["best_fitness"], 4),
+         c["fingerprint"]] for c in cells]))
+    methods = method_rows(cells)
+    atomic_write(root / "methods.csv", _csv(
+        ("method", "runs", "mean_success", "ci_low", "ci_high", "best", "worst", "mean_wall_seconds",
+         "evaluations_per_generation"),
+        [[r["method"], r["runs"], _f(r["mean"], 6), _f(r["ci_low"], 6), _f(r["ci_high"], 6), _f(r["best"], 4),
+          _f(r["worst"], 4), _f(r["mean_wall_seconds"], 2), r["evaluations_per_generation"]] for r in methods]))
+    claims = claim_rows(cells)
+    atomic_write(root / "claims.csv", _csv(
+        ("claim", "measure", "first", "second", "sense", "runs", "effect", "ci_low", "ci_high", "p_one_sided",
+         "verdict"),
+        [[r["claim"], r["measure"], r["first"], r["second"], r["sense"], r["runs"], _f(r["effect"], 4),
+          _f(r["ci_low"], 4), _f(r["ci_high"], 4), _f(r["p"], 4), r["verdict"]] for r in claims]))
+    pictures = []
+    if figures and cells:
+        from khepmj import study_figures
+
+        pictures = study_figures.write_all(root, d, cells, methods)
+    atomic_write(root / "report.md", markdown(root.name, d, cells, methods, claims, pictures).encode())
+    return root / "report.md"
+
+
+def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: list) -> str:
+    arena = d.arena if not Path(d.arena).is_absolute() else f"{Path(d.arena).name} (outside the repository)"
+    sets = ", ".join(f"{k}={v}" for k, v in d.set.items()) or "none"
+    trials = f"{d.test_trials} trial{'s' if d.test_trials > 1 else ''}"
+    out = [f"# Study {name}", "",
+           "Written by `python scripts/study.py --report <this folder>` (and after every finished cell) from the",
+           "cells' files alone: summary.csv (a row per finished cell), methods.csv, claims.csv and this page.", "",
+           "## Definition", "",
+           f"- methods {_ranges(d.methods)}, seeds {_ranges(d.seeds)}, arena `{arena}`",
+           f"- preset {d.preset or 'none'}, generations {d.generations or 'the config default'}, --set {sets}",
+           f"- test: the best controller of each run, {trials} x the 100 start points, "
+           f"noise seed {d.test_seed}",
+           f"- finished cells: {len(cells)} of {len(d.methods) * len(d.seeds)}"]
+    if cells:
+        commits = sorted({str(c["git_commit"]) for c in cells})
+        loops = sorted({str(c["loop"]) for c in cells})
+        out.append(f"- simulated by: fingerprint `{cells[0]['fingerprint']}`, khepmj {cells[0]['khepmj']}, "
+                   f"mujoco {cells[0]['mujoco']}, {'/'.join(loops)} loop, commit "
+                   + ", ".join(c[:12] if c != "None" else "unknown" for c in commits))
+    out += ["", "## Success rates (the paper's Tables 1 and 2)", "",
+            "Success rate of a run: its best controller's share of goals reached in the test above. Interval: "
+            "95 % percentile bootstrap over the runs (10,000 resamples, seeded).", "",
+            "| method | runs | mean success % [95 % CI] | best % | worst % | mean wall time of a run | "
+            "evaluations per generation | paper: mean % | paper: best % |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    for r in methods:
+        paper = PAPER.get(r["method"])
+        out.append(f"| {r['method']} {NAMES[r['method']]} | {r['runs']} | {100 * r['mean']:.1f} "
+                   f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] | {100 * r['best']:.1f} | "
+                   f"{100 * r['worst']:.1f} | {_wall(r['mean_wall_seconds'])} | {r['evaluations_per_generation']:,} | "
+                   + (f"{paper[0]:.1f} | {paper[1]} |" if paper else "not in our copy | not in our copy |"))
+    out += ["", "The paper's Table 3 (methods 6-8) is not in our copy of the paper: no numbers to compare with.",
+            "The paper's runs used its own layout (not available), 100 robots, 20 patterns and 100 or 1,000 "
+            "generations.", "", "## The paper's claims", "",
+            "Effect: the difference of the means (first minus second) with its 95 % bootstrap interval; p: one-sided "
+            "Mann-Whitney U (exact without ties, else normal with tie correction). Confirmed: the interval excludes 0 "
+            "in the claimed direction and p < 0.05; refuted: both hold in the opposite direction. For an "
+            "\"at least as good\" claim, \"not shown\" means no significant difference either way.", "",
+            "| # | claim | measure | runs | effect [95 % CI] | p | verdict |", "|---|---|---|---|---|---|---|"]
+    for r in claims:
+        effect = ("" if r["effect"] is None else
+                  f"{_f(r['effect'], 2)} [{_f(r['ci_low'], 2)}, {_f(r['ci_high'], 2)}]")
+        p = _f(r["p"], 4)
+        out.append(f"| {r['claim']} | {r['text']}: {r['first']} {r['sense']} {r['second']} | {MEASURES[r['measure']]} "
+                   f"| {r['runs']} | {effect} | {p} | {r['verdict']} |")
+    out += ["", f"A sharp drop: a generation whose population mean fitness (log.csv `mean_fitness`) falls more than "
+            f"{100 * SHARP_DROP:.0f} % below the previous one's. Nearest-neighbour distance: the mean over the last "
+            "generation's patterns (patterns.csv) of the distance to the nearest other pattern."]
+    if pictures:
+        out += ["", "## Figures", ""] + [f"![{alt}]({file})" for file, alt in pictures]
+    return "\n".join(out) + "\n"
+
+
+def _ranges(values) -> str:
+    parts, start = [], None
+    for i, v in enumerate(values):
+        if start is None:
+            start = v
+        if i + 1 == len(values) or values[i + 1] != v + 1:
+            parts.append(str(v) if v == start else f"{start}-{v}")
+            start = None
+    return ",".join(parts)
+
+
+def _wall(seconds: float) -> str:
+    return f"{seconds:.1f} s" if seconds < 120 else f"{seconds / 60:.1f} min"
