@@ -1,0 +1,201 @@
+"""Studies: a grid of runs that resumes after SIGKILL, a report that regenerates and refuses mixed simulators."""
+
+import csv
+import json
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from khepmj import stats
+from khepmj.fingerprint import fingerprint
+
+ROOT = Path(__file__).resolve().parent.parent
+STUDY = [sys.executable, str(ROOT / "scripts" / "study.py")]
+TINY = ["--methods", "2,8", "--seeds", "0-1", "--arena", "empty", "--preset", "quick", "--generations", "3",
+        "--set", "robots.population=8", "--set", "patterns.population=4", "--set", "evaluation.max_steps=150",
+        "--test-trials", "1", "--no-progress"]
+
+
+def _with(flag, value):
+    """TINY with one flag's value replaced."""
+    args = list(TINY)
+    args[args.index(flag) + 1] = value
+    return args
+
+
+def _run(args, cwd=ROOT):
+    return subprocess.run(STUDY + args, capture_output=True, text=True, cwd=cwd)
+
+
+def _summary(path, drop=("wall_seconds",)):
+    with open(path / "summary.csv") as f:
+        return [{k: v for k, v in r.items() if k not in drop} for r in csv.DictReader(f)]
+
+
+def _one_line_error(r):
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert "Traceback" not in r.stderr
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("error: "), r.stderr
+    return lines[0]
+
+
+def _files(path):
+    return {p.relative_to(path): p.read_bytes() for p in sorted(path.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    out = tmp_path_factory.mktemp("study") / "tiny"
+    r = _run(TINY + ["--threads", "2", "--out", str(out)])
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+def test_study_folder(study):
+    for name in ("study.yaml", "summary.csv", "methods.csv", "claims.csv", "report.md", "success.png",
+                 "fitness.png"):
+        assert (study / name).stat().st_size > 0, name
+    rows = _summary(study, drop=())
+    assert [(int(r["method"]), int(r["seed"])) for r in rows] == [(2, 0), (2, 1), (8, 0), (8, 1)]
+    assert {r["generations"] for r in rows} == {"3"}
+    assert [int(r["evaluations"]) for r in rows] == [3 * 8, 3 * 8, 3 * (3 * 4 + 8 * 3 * 2), 3 * (3 * 4 + 8 * 3 * 2)]
+    assert all(0 <= float(r["success_rate"]) <= 1 and len(r["fingerprint"]) == 16 for r in rows)
+    cell = json.loads((study / "m8-s1" / "cell.json").read_text())
+    assert cell["fingerprint"] == rows[0]["fingerprint"] and cell["khepmj"]
+    success = json.loads((study / "m8-s1" / "success.json").read_text())
+    assert success["trials"] == 1 and len(success["per_point"]) == 100
+    report = (study / "report.md").read_text()
+    assert "not in our copy" in report and "| 2 GA, random start | 2 |" in report
+    assert str(study.parent) not in report, "no absolute paths"
+    # the cell's config records the repository's arena relative to the root: another checkout resumes it
+    assert "arena: arena/empty.xml" in (study / "m2-s0" / "config.yaml").read_text()
+
+
+def test_report_regenerates_byte_for_byte(study, tmp_path):
+    copy = tmp_path / study.name  # the report's title is the folder's name
+    shutil.copytree(study, copy)
+    before = (copy / "report.md").read_bytes(), (copy / "summary.csv").read_bytes()
+    for name in ("report.md", "summary.csv", "methods.csv"):
+        (copy / name).unlink()
+    r = _run(["--report", str(copy)])
+    assert r.returncode == 0, r.stderr
+    assert ((copy / "report.md").read_bytes(), (copy / "summary.csv").read_bytes()) == before
+
+
+def test_killed_study_resumes_to_the_same_summary(study, tmp_path):
+    out = tmp_path / "killed"
+    proc = subprocess.Popen(STUDY + TINY + ["--out", str(out)], cwd=ROOT, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and not (out / "m8-s0" / "checkpoint.npz").exists():  # a second cell, mid-run
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    killed_in = [p.name for p in out.glob("m*-s*") if not (p / "success.json").exists()]
+    assert killed_in, "the kill came after the cell had finished"
+    r = _run(TINY + ["--out", str(out)])
+    assert r.returncode == 0, r.stderr
+    assert _summary(out) == _summary(study), f"killed with unfinished cells {killed_in}"
+    # the same command once more: everything done, nothing rerun
+    before = _files(out)
+    r = _run(TINY + ["--out", str(out)])
+    assert r.returncode == 0, r.stderr
+    assert _files(out) == before
+
+
+def test_mean_and_interval_from_the_cells(study):
+    rates = [json.loads((study / f"m8-s{s}" / "success.json").read_text())["success_rate"] for s in (0, 1)]
+    rng = np.random.default_rng(np.random.SeedSequence([stats.BOOTSTRAP_SEED, 8]))
+    means = np.asarray(rates)[rng.integers(0, 2, size=(10_000, 2))].mean(axis=1)
+    lo, hi = np.percentile(means, [2.5, 97.5])
+    with open(study / "methods.csv") as f:
+        row = [r for r in csv.DictReader(f) if r["method"] == "8"][0]
+    assert float(row["mean_success"]) == pytest.approx(np.mean(rates), abs=1e-6)
+    assert (float(row["ci_low"]), float(row["ci_high"])) == pytest.approx((lo, hi), abs=1e-6)
+    line = [ln for ln in (study / "report.md").read_text().splitlines() if ln.startswith("| 8 ")][0]
+    assert f"| {100 * np.mean(rates):.1f} [{100 * lo:.1f}, {100 * hi:.1f}] |" in line
+
+
+def test_mixed_fingerprints_refused(study, tmp_path):
+    copy = tmp_path / "mixed"
+    shutil.copytree(study, copy)
+    cell = copy / "m8-s0" / "cell.json"
+    data = json.loads(cell.read_text())
+    data["fingerprint"] = "0123456789abcdef"
+    cell.write_text(json.dumps(data))
+    report = (copy / "report.md").read_bytes()
+    line = _one_line_error(_run(["--report", str(copy)]))
+    assert "m8-s0" in line and "0123456789abcdef" in line and "m2-s0" in line
+    assert (copy / "report.md").read_bytes() == report
+    # and the runner will not add cells to it
+    assert "m8-s0" in _one_line_error(_run(TINY + ["--out", str(copy)]))
+
+
+def test_bad_inputs(study, tmp_path):
+    assert "--methods 1-9" in _one_line_error(_run(["--methods", "1-9", "--out", str(tmp_path / "a")]))
+    assert "--seeds 0-x" in _one_line_error(_run(["--seeds", "0-x", "--out", str(tmp_path / "b")]))
+    assert "per cell" in _one_line_error(_run(TINY + ["--set", "seed=3", "--out", str(tmp_path / "c")]))
+    before = _files(study)
+    line = _one_line_error(_run(TINY + ["--set", "robots.population=9", "--out", str(study)]))
+    assert "robots.population" in line and "grows only" in line
+    assert "arena" in _one_line_error(_run(_with("--arena", "paper") + ["--out", str(study)]))
+    no_lamp = tmp_path / "nolamp.xml"
+    no_lamp.write_text((ROOT / "arena" / "empty.xml").read_text().replace('name="lamp"', 'name="sun"'))
+    line = _one_line_error(_run(_with("--arena", str(no_lamp)) + ["--out", str(tmp_path / "d")]))
+    assert "no site named 'lamp'" in line
+    other = tmp_path / "runs"
+    other.mkdir()
+    (other / "notes.txt").write_text("mine")
+    assert "not a study" in _one_line_error(_run(TINY + ["--out", str(other)]))
+    assert "not a study" in _one_line_error(_run(["--report", str(other)]))
+    assert _files(study) == before, "nothing overwritten"
+    assert (other / "notes.txt").read_text() == "mine" and len(list(other.iterdir())) == 1
+    assert not any((tmp_path / n).exists() for n in "abcd")
+
+
+def test_growth_and_a_cell_resumes_from_elsewhere(study, tmp_path):
+    grown = tmp_path / "grown"
+    shutil.copytree(study, grown)
+    args = _with("--methods", "2")
+    args[args.index("--seeds") + 1] = "0-2"
+    r = _run(args + ["--out", str(grown)])
+    assert r.returncode == 0, r.stderr
+    rows = _summary(grown)
+    assert [(r["method"], r["seed"]) for r in rows] == [("2", "0"), ("2", "1"), ("2", "2"), ("8", "0"), ("8", "1")]
+    assert rows[:2] + rows[3:] == _summary(study)
+    assert "seeds:\n- 0\n- 1\n- 2\n" in (grown / "study.yaml").read_text()
+    # a cell is an ordinary run: coevolve.py --resume takes it, from any working directory
+    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "coevolve.py"), "--resume", str(grown / "m2-s2"),
+                        "--no-progress"], capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+
+
+def test_fingerprint(empty_world, paper_world):
+    one = fingerprint(empty_world, max_steps=150, threads=1)
+    assert fingerprint(empty_world, max_steps=150, threads=2) == one
+    assert fingerprint(empty_world, max_steps=150, threads=1, native=False) == one
+    assert fingerprint(empty_world, max_steps=100, threads=2) != one
+    assert fingerprint(empty_world, max_steps=150, goal_radius_mm=60.0, threads=2) != one
+    assert fingerprint(paper_world, max_steps=150, threads=2) != one
+
+
+def test_mann_whitney():
+    x, y = [0.9, 0.8, 0.75, 0.7], [0.1, 0.2, 0.3]
+    u, p, how = stats.mann_whitney_greater(x, y)
+    assert (u, how) == (12.0, "exact") and p == pytest.approx(1 / 35)
+    assert stats.mann_whitney_greater(y, x)[1] == pytest.approx(1.0)
+    scipy_stats = pytest.importorskip("scipy.stats")
+    rng = np.random.default_rng(3)
+    for tied in (False, True):
+        a, b = rng.normal(0.5, 1, 9), rng.normal(0, 1, 10)
+        if tied:
+            a, b = np.round(a), np.round(b)
+        want = scipy_stats.mannwhitneyu(a, b, alternative="greater", method="asymptotic" if tied else "exact")
+        assert stats.mann_whitney_greater(a, b)[1] == pytest.approx(want.pvalue, rel=1e-9)
