@@ -280,6 +280,9 @@ def run(opts: Options) -> int:
                               "or start another --out")
     root.mkdir(parents=True, exist_ok=True)
     write_definition(root, d)
+    if not (root / ".gitignore").exists():
+        # a finished cell needs no checkpoint (250 kB at the paper's sizes); an unfinished one without it restarts
+        atomic_write(root / ".gitignore", b"*/checkpoint.npz\n.*.tmp/\n")
     settings = SimulatorSettings(str(world.arena_path), e.max_steps, e.goal_radius_mm, e.noise, e.occlusion)
     backend = make_backend(cfg0.run.backend, settings, cfg0.run.threads, cfg0.run.ray_address, world,
                            cfg0.run.ray_actors)
