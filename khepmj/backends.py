@@ -5,31 +5,15 @@ job never depends on which backend ran it (see khepmj.simulator). The Ray backen
 lives in khepmj.ray_backend so that `local` needs no Ray installed.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from khepmj.errors import KhepmjError
-from khepmj.simulator import BatchSimulator, Jobs, Outcomes
+from khepmj.simulator import Jobs, Outcomes, SimulatorSettings
 from khepmj.world import World
 
+__all__ = ["BACKENDS", "LocalBackend", "SimulatorSettings", "make_backend"]
+
 BACKENDS = ("local", "ray")
-
-
-@dataclass(frozen=True)
-class SimulatorSettings:
-    """What a worker needs to build the same simulator anywhere."""
-
-    arena: str
-    max_steps: int = 2000
-    goal_radius_mm: float = 50.0
-    noise: bool = True
-    occlusion: bool = False
-
-    def build(self, threads: int | None = None, world: World | None = None) -> BatchSimulator:
-        return BatchSimulator(world or World(self.arena), threads=threads, max_steps=self.max_steps,
-                              goal_radius_mm=self.goal_radius_mm, noise=self.noise,
-                              occlusion=self.occlusion)
 
 
 class LocalBackend:

@@ -16,9 +16,8 @@ import numpy as np
 import ray
 from ray.exceptions import GetTimeoutError, RayActorError, RayTaskError
 
-from khepmj.backends import SimulatorSettings
 from khepmj.errors import KhepmjError
-from khepmj.simulator import Jobs, Outcomes
+from khepmj.simulator import Jobs, Outcomes, SimulatorSettings
 from khepmj.world import resolve_arena
 
 CHUNKS_PER_ACTOR = 1  # one big batch per actor amortises numpy's per-step cost (0.95 of local vs 0.89 at 3)

@@ -111,6 +111,22 @@ class Outcomes:
                         np.concatenate([p.unstable for p in parts]))
 
 
+@dataclass(frozen=True)
+class SimulatorSettings:
+    """What a worker (a process, a Ray actor) needs to build the same simulator anywhere."""
+
+    arena: str
+    max_steps: int = MAX_STEPS
+    goal_radius_mm: float = GOAL_RADIUS_MM
+    noise: bool = True
+    occlusion: bool = False
+
+    def build(self, threads: int | None = None, world: World | None = None, native: bool | None = None):
+        return BatchSimulator(world or World(self.arena), threads=threads, max_steps=self.max_steps,
+                              goal_radius_mm=self.goal_radius_mm, noise=self.noise,
+                              occlusion=self.occlusion, native=native)
+
+
 class BatchSimulator:
     """Evaluate controllers in a world, B jobs at a time, on `threads` cores.
 
@@ -140,9 +156,9 @@ class BatchSimulator:
                               "not be built here (the line above says why)")
         self._workers = None
         if self.threads > 1 and self._native is None:
-            kwargs = dict(max_steps=self.max_steps, goal_radius_mm=self.goal_radius_mm,
-                          noise=self.noise, occlusion=self.occlusion, native=False)
-            self._workers = Workers(self.threads, str(self.world.arena_path), kwargs)
+            settings = SimulatorSettings(str(self.world.arena_path), self.max_steps, self.goal_radius_mm,
+                                         self.noise, self.occlusion)
+            self._workers = Workers(self.threads, _worker_simulator, (settings,))
 
     @property
     def loop(self) -> str:
@@ -187,7 +203,7 @@ class BatchSimulator:
         # one big shard per core (numpy's cost per step is mostly fixed, so big batches
         # amortise it), dealt round-robin so that fast and slow jobs spread evenly
         rows = [np.arange(k, n, self.threads) for k in range(self.threads)]
-        parts = self._workers.map(genomes, [jobs.take(r) for r in rows], trajectory)
+        parts = self._workers.map("_evaluate_here", [(genomes, jobs.take(r), trajectory) for r in rows])
         return Outcomes.concatenate(parts).take(np.argsort(np.concatenate(rows), kind="stable"))
 
     def _evaluate_native(self, genomes: np.ndarray, jobs: Jobs, trajectory: bool) -> Outcomes:
@@ -237,6 +253,11 @@ class BatchSimulator:
             if trajectory:
                 paths[batch.index, step] = batch.pose_array()
         return out
+
+
+def _worker_simulator(settings: SimulatorSettings) -> BatchSimulator:
+    """A worker process's own simulator: one core, the numpy loop (khepmj.workers)."""
+    return settings.build(threads=1, native=False)
 
 
 class LockstepBatch:

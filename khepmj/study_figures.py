@@ -6,13 +6,12 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from khepmj.paper_results import PAPER
 from khepmj.pictures import draw_arena
 
 
 def write_all(root: Path, d, cells: list, methods: list) -> list:
     """The figures that the cells allow; [(file name, caption)]."""
-    from khepmj.study_report import PAPER
-
     out = [("success.png", success_figure(root / "success.png", cells, methods, PAPER)),
            ("fitness.png", fitness_figure(root / "fitness.png", cells))]
     have = {c["method"] for c in cells}

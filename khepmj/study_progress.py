@@ -4,7 +4,7 @@ import sys
 from pathlib import Path
 
 from khepmj.runs import RunDir
-from khepmj.study import CELL_NAME, SUCCESS, cell_name, evaluations_per_generation, finished_cells, read_json
+from khepmj.study_folder import CELL_NAME, SUCCESS, cell_name, evaluations_per_generation, finished_cells, read_json
 
 
 class Progress:

@@ -14,17 +14,14 @@ import numpy as np
 
 from khepmj import stats
 from khepmj.errors import KhepmjError
+from khepmj.paper_results import NAMES, PAPER
 from khepmj.runs import RunDir, atomic_write
-from khepmj.study import CELL, STUDY, SUCCESS, finished_cells, load_definition, read_json
+from khepmj.study_folder import CELL, STUDY, SUCCESS, finished_cells, load_definition, read_json
 
 SHARP_DROP = 0.2  # a generation whose population mean fitness falls more than 20 % below the previous one
 SUMMARY_COLUMNS = ("method", "seed", "success_rate", "generations", "evaluations", "wall_seconds", "sharp_drops",
                    "nn_distance_mm", "best_fitness", "fingerprint")
 # the paper's Tables 1 and 2 (success rates in %); its Table 3 (methods 6-8) is not in our copy
-PAPER = {1: (36.3, 52), 2: (64.9, 79), 3: (56.4, 64), 4: (67.3, 84), 5: (68.5, 87)}
-NAMES = {1: "GA, fixed start", 2: "GA, random start", 3: "standard co-evolution", 4: "3 + sharing",
-         5: "4 + inter-generation fitness", 6: "modified co-evolution", 7: "6 + sharing",
-         8: "7 + inter-generation fitness"}
 # (claim, measure, first, second, sense): the paper says measure(first) > or >= measure(second)
 CLAIMS = (
     ("method 3 is below method 2 (co-evolution alone does not beat the GA with random starts)", "success", 2, 3, ">"),

@@ -4,8 +4,9 @@
 mujoco.rollout keeps the GIL while it steps, so with threads the numpy work between
 control steps (sensors, MLP) leaves the other cores idle. A process per core runs its
 own loop on its own shard: Python and physics then overlap across cores. A worker
-builds its world once and keeps it; jobs come back in job order, and a job's answer
-does not depend on which worker ran it.
+builds its simulator once and keeps it; jobs come back in job order, and a job's answer
+does not depend on which worker ran it. This module knows nothing of the simulator: the
+simulator hands it a function that builds one.
 """
 
 import multiprocessing
@@ -14,19 +15,14 @@ import threading
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-import numpy as np
-
-_SIM = None  # the worker process's own simulator
+_SERVED = None  # the worker process's own object (a simulator)
 
 
-def _init(arena: str, kwargs: dict) -> None:
-    global _SIM
+def _init(make, args: tuple) -> None:
+    global _SERVED
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     threading.Thread(target=_exit_with_parent, args=(os.getppid(),), daemon=True).start()
-    from khepmj.simulator import BatchSimulator
-    from khepmj.world import World
-
-    _SIM = BatchSimulator(World(arena), threads=1, **kwargs)
+    _SERVED = make(*args)
 
 
 def _exit_with_parent(parent: int) -> None:
@@ -36,23 +32,25 @@ def _exit_with_parent(parent: int) -> None:
     os._exit(0)
 
 
-def _evaluate(genomes, jobs, trajectory):
-    return _SIM._evaluate_here(genomes, jobs, trajectory)
+def _call(method: str, args: tuple):
+    return getattr(_SERVED, method)(*args)
 
 
 class Workers:
-    """A pool of `n` worker processes, started on first use."""
+    """A pool of `n` worker processes, started on first use; each holds `make(*args)` (a module-level
+    function, so that it travels to a spawned process by name) and serves calls of its methods."""
 
-    def __init__(self, n: int, arena: str, kwargs: dict):
-        self.n, self.arena, self.kwargs = n, arena, kwargs
+    def __init__(self, n: int, make, args: tuple):
+        self.n, self.make, self.args = n, make, args
         self._pool = None
 
-    def map(self, genomes: np.ndarray, shards: list, trajectory: bool) -> list:
+    def map(self, method: str, calls: list) -> list:
+        """method(*args) for each args in calls, one call per worker at a time, results in order."""
         if self._pool is None:
             ctx = multiprocessing.get_context("spawn")  # fork would copy MuJoCo's and Ray's threads
             self._pool = ProcessPoolExecutor(self.n, mp_context=ctx, initializer=_init,
-                                             initargs=(self.arena, self.kwargs))
-        futures = [self._pool.submit(_evaluate, genomes, shard, trajectory) for shard in shards]
+                                             initargs=(self.make, self.args))
+        futures = [self._pool.submit(_call, method, args) for args in calls]
         return [f.result() for f in futures]
 
     def close(self) -> None:

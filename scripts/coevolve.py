@@ -52,7 +52,14 @@ def resolve(args):
     stored = rundir.config()
     cfg = config.build(stored, str(rundir.path / "config.yaml"))
     if args.method is not None or args.config is not None or args.preset is not None or sets:
-        given, _ = config.load(args.method or cfg.method, args.config, sets, args.preset)
+        if args.method is None and args.config is None and args.preset is None:
+            # only flags such as --generations or --threads: the run's own config with them applied
+            data = stored
+            for assignment in sets:
+                data = config.apply_override(data, assignment)
+            given = config.build(data, f"{rundir.path / 'config.yaml'} with the flags given")
+        else:
+            given, _ = config.load(args.method or cfg.method, args.config, sets, args.preset)
         if args.arena is not None:
             given.arena = arena_ref(given.arena)
         else:

@@ -109,3 +109,12 @@ def test_evaluate_script(reference, tmp_path):
     res = json.loads(out.read_text())
     assert 0 <= res["success_rate"] <= 1 and len(res["per_point"]) == 100
     assert "success_rate" in r.stdout
+
+
+def test_a_run_made_with_set_extends_with_generations(reference, tmp_path):
+    """--resume DIR --generations N keeps the run's own --set values (it used to re-read the method file)."""
+    out = tmp_path / "short"
+    assert _run(TINY + ["--generations", "3", "--out", str(out)]).returncode == 0
+    r = _run(["--resume", str(out), "--generations", "5", "--no-progress"])
+    assert r.returncode == 0, r.stderr
+    assert _log(out) == _log(reference)

@@ -1,0 +1,7 @@
+"""What the paper reports, for reports to set beside our numbers: Table 1 (methods 1-2) and
+Table 2 (methods 3-5), mean and best success % over 10 runs; Table 3 (6-8) is not in our copy."""
+
+PAPER = {1: (36.3, 52), 2: (64.9, 79), 3: (56.4, 64), 4: (67.3, 84), 5: (68.5, 87)}
+NAMES = {1: "GA, fixed start", 2: "GA, random start", 3: "standard co-evolution", 4: "3 + sharing",
+         5: "4 + inter-generation fitness", 6: "modified co-evolution", 7: "6 + sharing",
+         8: "7 + inter-generation fitness"}
