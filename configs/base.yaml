@@ -1,5 +1,6 @@
 # The paper's values (section 5) and our choices where it is silent.
-# Methods 1-8 are this file plus a few switches (configs/methodN.yaml).
+# Methods 1-8 are this file plus a few switches (configs/methodN.yaml); so are 9-10, beyond the paper
+# (docs/MODEL.md "Methods 9 and 10").
 seed: 0
 generations: 100
 arena: paper                 # arena/paper.xml; any arena file path works (arena/README.md)
@@ -40,6 +41,18 @@ coevolution:
   # patterns, short enough that an old lucky score does not keep a robot forever
   inter_generation_window: 5
   inter_generation_mode: mean
+  # Methods 9-10 (not in the paper). What `sharing: true` shares among patterns: distance (the
+  # paper's: divided by the patterns closer than R) or competitive (Rosin & Belew 1997: a pattern
+  # earns, for each robot it defeats, 1 / the patterns that defeat that robot; ties broken by the
+  # distance-shared score). A robot is defeated when it does not reach the goal.
+  pattern_sharing: distance
+  # The hall of fame (Rosin & Belew 1997): past patterns that defeated the best robot, faced
+  # again by every robot so that what was learnt is not forgotten. 0: none (methods 1-8).
+  archive_size: 0
+  archive_sample: 3          # archive patterns every robot faces once per generation (its fitness: the mean per pattern)
+  archive_entries: 1         # at most this many enter per generation (R&B: one champion per generation)
+  archive_min_distance_mm: 100  # an entry closer than this to one already kept is not added (no duplicates)
+  archive_leaves: oldest     # a full archive drops its oldest; solved: the one that defeated the fewest robots when last faced
 
 run:
   threads: null              # all cores

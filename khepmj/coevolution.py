@@ -1,4 +1,4 @@
-"""The paper's eight methods as one loop with switches (configs/methodN.yaml).
+"""The paper's eight methods, and methods 9-10 beyond it, as one loop with switches (configs/methodN.yaml).
 
 One generation of co-evolution (section 4.2), as the paper orders it:
   1. the patterns are evaluated by the robots (all of them, or the top k);
@@ -19,15 +19,20 @@ sharing), F_MAX the highest fitness a robot can score in max_steps (148 at the p
 2000): dividing this non-negative "how hard" by N penalises crowding, as sharing means to.
 A job whose physics blew up (Outcomes.unstable) has fitness NaN: it is counted in the
 log's `unstable` column and left out of every sum and mean.
+
+Methods 9 and 10 (docs/MODEL.md, khepmj/hall_of_fame.py) select patterns by competitive
+shared fitness instead (ties broken by the score above) and keep a hall of fame: every robot
+is also evaluated once on a sample of past patterns that defeated the best robot.
 """
 
+import dataclasses
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from khepmj import ga
+from khepmj import ga, hall_of_fame
 from khepmj.config import Config
 from khepmj.controller import GENOME_LENGTH
 from khepmj.fitness import fitness
@@ -37,7 +42,7 @@ from khepmj.world import World
 
 LOG_COLUMNS = ("generation", "evaluations", "best_fitness", "mean_fitness", "best_selection",
                "pattern_best", "pattern_mean", "pattern_spread_mm", "reached_fraction", "unstable",
-               "wall_seconds")
+               "archive_size", "wall_seconds")
 
 
 def f_max(max_steps: int) -> float:
@@ -71,14 +76,19 @@ class State:
     best: np.ndarray           # (323,) the best robot of the last generation
     best_fitness: float
     champions: np.ndarray      # (k, 323) the top k robots of the last generation, best first; (0, 323) at first
+    # the hall of fame (methods 9-10), oldest first; empty for methods 1-8 and in older checkpoints
+    archive: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))   # (a, 3) x mm, y mm, heading rad
+    archive_born: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))  # (a,) generation it entered
+    archive_defeated: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (a,) share it defeated when last faced
 
     def arrays(self) -> dict:
         return {k: np.asarray(v) for k, v in self.__dict__.items()}
 
     @classmethod
     def from_arrays(cls, a) -> "State":
+        archive = {k: a[k] for k in ("archive", "archive_born", "archive_defeated") if k in a}
         return cls(int(a["generation"]), a["robots"], a["robot_score"], a["history"], a["patterns"],
-                   a["pattern_score"], a["best"], float(a["best_fitness"]), a["champions"])
+                   a["pattern_score"], a["best"], float(a["best_fitness"]), a["champions"], **archive)
 
 
 @dataclass
@@ -228,6 +238,9 @@ class Evolution:
         difficulty_sum = np.nansum(f1, axis=0)
         counts = sharing_counts(state.patterns, co.sharing_radius_mm) if co.sharing else np.ones(m)
         shared = shared_difficulty(f1, counts, self.f_max)
+        defeated1 = hall_of_fame.defeats(out1.reached, out1.unstable).reshape(len(evaluators), m)
+        if co.sharing and co.pattern_sharing == "competitive":
+            shared = hall_of_fame.lexicographic(hall_of_fame.competitive_share(defeated1), shared)
         evaluated = state.patterns
         # 2. patterns evolve; a child bred into an obstacle is bred again (repair would pile them on walls)
         new_patterns, origin = ga.next_generation(state.patterns, shared, self.pattern_ops, rng,
@@ -236,17 +249,48 @@ class Evolution:
         pattern_score = np.where(origin >= 0, shared[np.maximum(origin, 0)], -np.inf)
         # 3. robots evaluated by all (new) patterns, or by the top k of the patterns just
         # evaluated (with elitism, the survivors that head the new population), each
-        # robot_repeats times
+        # robot_repeats times; and once by each pattern of the archive's sample (phase 3)
         judges = state.patterns[_top(shared, min(co.top_k, m))] if modified else new_patterns
         jobs2 = _jobs(cfg, state.generation, 1, np.arange(n), judges, co.robot_repeats)
         out2 = self.evaluate(state.robots, jobs2)
-        fit = nan_mean(out2.fitness.reshape(n, -1), axis=1)
-        reached = np.concatenate([out1.reached, out2.reached]).mean()
-        unstable = int(out1.unstable.sum() + out2.unstable.sum())
-        state = State(state.generation, state.robots, state.robot_score, state.history, new_patterns,
-                      pattern_score, state.best, state.best_fitness, state.champions)
-        return self._evolve_robots(state, rng, fit, reached, len(jobs1) + len(jobs2), evaluated,
+        outs = [out1, out2]
+        picked = hall_of_fame.sample(len(state.archive), co.archive_sample, cfg.seed, state.generation)
+        if len(picked):
+            jobs3 = _jobs(cfg, state.generation, 3, np.arange(n), state.archive[picked], 1)
+            out3 = self.evaluate(state.robots, jobs3)
+            outs.append(out3)
+            # each pattern counts once: a judge's repeats are averaged first
+            per_judge = nan_mean(out2.fitness.reshape(n, len(judges), co.robot_repeats), axis=2)
+            fit = nan_mean(np.concatenate([per_judge, out3.fitness.reshape(n, -1)], axis=1), axis=1)
+        else:
+            fit = nan_mean(out2.fitness.reshape(n, -1), axis=1)
+        reached = np.concatenate([o.reached for o in outs]).mean()
+        unstable = int(sum(o.unstable.sum() for o in outs))
+        archive = self._update_archive(state, picked, outs[2] if len(picked) else None, f1, defeated1,
+                                       out1.unstable.reshape(len(evaluators), m), shared)
+        state = dataclasses.replace(state, patterns=new_patterns, pattern_score=pattern_score, **archive)
+        return self._evolve_robots(state, rng, fit, reached, sum(len(o.reached) for o in outs), evaluated,
                                    new_patterns, difficulty_sum, unstable)
+
+    def _update_archive(self, state: State, picked, out3, f1, defeated1, unstable1, score) -> dict:
+        """The hall of fame after this generation: the sampled entries' defeat shares refreshed, then
+        the best-scored patterns that defeated the best evaluator (highest mean fitness) enter."""
+        co = self.cfg.coevolution
+        if co.archive_size == 0:
+            return {}
+        n = len(state.robots)
+        defeated = state.archive_defeated.copy()
+        if out3 is not None:
+            defeated[picked] = hall_of_fame.defeated_fraction(
+                hall_of_fame.defeats(out3.reached, out3.unstable).reshape(n, -1), out3.unstable.reshape(n, -1))
+        best = int(_top(nan_mean(f1, axis=1), 1)[0])
+        order = ga.truncation(_selectable(score), 1.0)
+        order = order[defeated1[best, order]]
+        archive, born, defeated = hall_of_fame.admit(
+            state.archive, state.archive_born, defeated, state.patterns[order],
+            hall_of_fame.defeated_fraction(defeated1, unstable1)[order], state.generation, co.archive_entries,
+            co.archive_size, co.archive_min_distance_mm, co.archive_leaves)
+        return {"archive": archive, "archive_born": born, "archive_defeated": defeated}
 
     # -- 4. robots evolve -------------------------------------------------------------
     def _evolve_robots(self, state: State, rng, fit, reached, evaluations, evaluated, next_patterns,
@@ -272,7 +316,9 @@ class Evolution:
             "pattern_spread_mm": spread_mm(evaluated),
             "reached_fraction": float(reached),
             "unstable": unstable,
+            "archive_size": len(state.archive),
         }
-        new = State(state.generation + 1, robots, new_score, new_history, next_patterns,
-                    state.pattern_score, state.robots[best].copy(), float(score[best]), champions)
+        new = dataclasses.replace(state, generation=state.generation + 1, robots=robots, robot_score=new_score,
+                                  history=new_history, patterns=next_patterns, best=state.robots[best].copy(),
+                                  best_fitness=float(score[best]), champions=champions)
         return new, Generation(row, evaluated, difficulty_sum)

@@ -16,7 +16,7 @@ import yaml
 from khepmj.errors import KhepmjError
 
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
-METHODS = tuple(range(1, 9))
+METHODS = tuple(range(1, 11))  # the paper's eight, and 9-10 beyond it (docs/MODEL.md)
 
 
 def _rng(lo=None, hi=None, lo_open=False):
@@ -70,6 +70,14 @@ class Coevolution:
     inter_generation: bool = False
     inter_generation_window: int = field(default=5, metadata=_rng(1))
     inter_generation_mode: str = field(default="mean", metadata={"choices": ("mean", "sum")})
+    # methods 9-10 (docs/MODEL.md "Methods 9 and 10"): what `sharing: true` shares among patterns
+    pattern_sharing: str = field(default="distance", metadata={"choices": ("distance", "competitive")})
+    # the hall of fame: past patterns that defeated the best robot, faced again by every robot
+    archive_size: int = field(default=0, metadata=_rng(0))  # 0: none (methods 1-8)
+    archive_sample: int = field(default=3, metadata=_rng(1))
+    archive_entries: int = field(default=1, metadata=_rng(1))
+    archive_min_distance_mm: float = field(default=100.0, metadata=_rng(0))
+    archive_leaves: str = field(default="oldest", metadata={"choices": ("oldest", "solved")})
 
 
 @dataclass
@@ -156,7 +164,8 @@ def merge(base: dict, over: dict) -> dict:
 
 def method_file(method: int) -> Path:
     if method not in METHODS:
-        raise KhepmjError(f"unknown method {method} (accepted: 1 to 8, the paper's section 5)")
+        raise KhepmjError(f"unknown method {method} (accepted: 1 to 10: the paper's section 5, and 9-10 "
+                          "beyond it, docs/MODEL.md)")
     return CONFIG_DIR / f"method{method}.yaml"
 
 
@@ -192,6 +201,16 @@ def check_combinations(cfg: Config, source: str) -> None:
     if cfg.coevolution.inter_generation and not cfg.robots.elitism:
         raise KhepmjError(f"{source}: 'coevolution.inter_generation: true' needs 'robots.elitism: true' (without "
                           "it no robot outlives a generation and the record is the current generation's alone)")
+    co = cfg.coevolution
+    if co.pattern_sharing == "competitive" and not co.sharing:
+        raise KhepmjError(f"{source}: 'coevolution.pattern_sharing: competitive' needs 'coevolution.sharing: true' "
+                          "(without sharing there is nothing to share)")
+    if co.archive_size > 0 and co.scheme in ("ga_fixed", "ga_random"):
+        raise KhepmjError(f"{source}: 'coevolution.archive_size' = {co.archive_size} needs a co-evolution scheme "
+                          f"(standard or modified; '{co.scheme}' has no patterns to archive); use 0")
+    if co.archive_size > 0 and co.archive_sample > co.archive_size:
+        raise KhepmjError(f"{source}: 'coevolution.archive_sample' = {co.archive_sample} is larger than "
+                          f"'coevolution.archive_size' = {co.archive_size} (accepted: 1 to {co.archive_size})")
 
 
 def _build(cls, data, source, prefix):

@@ -72,7 +72,8 @@ def parse_numbers(value, flag: str, accepted: str, lo: int, hi: int | None = Non
 
 
 def parse_methods(value) -> list:
-    return parse_numbers(value, "--methods", "the paper's methods 1 to 8, e.g. 1-8 or 2,5,8", 1, 8)
+    return parse_numbers(value, "--methods", "methods 1 to 10 (the paper's 1-8, and 9-10 beyond it), "
+                         "e.g. 1-8, 2,5,8 or 8-10", 1, max(config.METHODS))
 
 
 def parse_seeds(value) -> list:
@@ -120,14 +121,16 @@ def write_definition(root: Path, d: Definition) -> None:
 
 
 def evaluations_per_generation(cfg: config.Config) -> int:
-    """Jobs one generation evaluates (the paper: 100 for the GA, 6,000 standard, 660 modified)."""
+    """Jobs one generation evaluates (the paper: 100 for the GA, 6,000 standard, 660 modified), with
+    the hall of fame's share once the archive holds `archive_sample` patterns (methods 9: 960, 10: 6,000)."""
     n, m, co = cfg.robots.population, cfg.patterns.population, cfg.coevolution
     if co.scheme in ("ga_fixed", "ga_random"):
         return n
+    archive = n * co.archive_sample if co.archive_size > 0 else 0
     if co.scheme == "standard":
-        return n * m + n * m * co.robot_repeats
+        return n * m + n * m * co.robot_repeats + archive
     k_r, k_p = min(co.top_k, n), min(co.top_k, m)
-    return k_r * m + n * k_p * co.robot_repeats
+    return k_r * m + n * k_p * co.robot_repeats + archive
 
 
 def finished_cells(root: Path) -> list:

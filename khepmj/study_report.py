@@ -69,7 +69,8 @@ def load_cells(root: Path) -> list:
             "success_rate": float(read_json(path / SUCCESS)["success_rate"]),
             "generations": len(log),
             "evaluations": sum(int(r["evaluations"]) for r in log),
-            "evaluations_per_generation": int(log[0]["evaluations"]) if log else 0,
+            # the most any generation ran (methods 9-10 grow as their archive fills)
+            "evaluations_per_generation": max(int(r["evaluations"]) for r in log) if log else 0,
             "wall_seconds": sum(float(r["wall_seconds"]) for r in log),
             "mean_fitness": np.array([float(r["mean_fitness"]) for r in log]),
             "best_series": np.array([float(r["best_fitness"]) for r in log]),

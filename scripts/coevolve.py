@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Run one of the paper's eight methods: python scripts/coevolve.py --method 5"""
+"""Run one of the paper's eight methods (or 9-10 beyond it): python scripts/coevolve.py --method 5"""
 
 import argparse
 import sys
@@ -13,7 +13,8 @@ from khepmj.cli import run  # noqa: E402
 
 def parse(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--method", type=int, help="1-8, as in the paper's section 5 (default 5)")
+    p.add_argument("--method", type=int, help="1-8, as in the paper's section 5, or 9-10 beyond it "
+                   "(competitive sharing + hall of fame, docs/MODEL.md; default 5)")
     p.add_argument("--config", type=Path, help="a config file instead of configs/methodN.yaml")
     p.add_argument("--arena", help="arena file (default: the config's, arena/paper.xml)")
     p.add_argument("--generations", type=int)

@@ -19,7 +19,7 @@ def parse(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", type=Path, help="the study folder, e.g. studies/NAME (new, empty, or a study)")
     p.add_argument("--report", type=Path, metavar="DIR", help="only write the report of the study DIR")
-    p.add_argument("--methods", help="e.g. 1-8 or 2,5,8 (new study: 1-8; existing: its own)")
+    p.add_argument("--methods", help="1-10, e.g. 1-8, 2,5,8 or 8-10 (new study: 1-8; existing: its own)")
     p.add_argument("--seeds", help="e.g. 0-9 or 0,3 (new study: 0-9; existing: its own)")
     p.add_argument("--arena", help="arena file or name (default arena/paper.xml)")
     p.add_argument("--config", type=Path, help="a study file holding these keys (methods, seeds, arena, preset, "

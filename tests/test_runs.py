@@ -79,7 +79,7 @@ def _one_line_error(r):
 
 
 def test_bad_inputs(reference, tmp_path):
-    assert "unknown method 9" in _one_line_error(_run(["--method", "9"]))
+    assert "unknown method 11" in _one_line_error(_run(["--method", "11"]))
     assert "did you mean 'robots.population'" in _one_line_error(_run(["--set", "robots.populaton=5"]))
     assert "out of range" in _one_line_error(_run(["--set", "robots.population=0"]))
     assert "out of range" in _one_line_error(_run(["--set", "robots.crossover_rate=1.5"]))

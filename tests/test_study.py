@@ -139,7 +139,7 @@ def test_mixed_fingerprints_refused(study, tmp_path):
 
 
 def test_bad_inputs(study, tmp_path):
-    assert "--methods 1-9" in _one_line_error(_run(["--methods", "1-9", "--out", str(tmp_path / "a")]))
+    assert "--methods 1-11" in _one_line_error(_run(["--methods", "1-11", "--out", str(tmp_path / "a")]))
     assert "--seeds 0-x" in _one_line_error(_run(["--seeds", "0-x", "--out", str(tmp_path / "b")]))
     assert "per cell" in _one_line_error(_run(TINY + ["--set", "seed=3", "--out", str(tmp_path / "c")]))
     before = _files(study)
