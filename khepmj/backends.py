@@ -25,9 +25,10 @@ class SimulatorSettings:
     goal_radius_mm: float = 50.0
     noise: bool = True
     occlusion: bool = False
+    model: str = "wheeled"  # the robot model (config key world.model)
 
     def build(self, threads: int | None = None, world: World | None = None) -> BatchSimulator:
-        return BatchSimulator(world or World(self.arena), threads=threads, max_steps=self.max_steps,
+        return BatchSimulator(world or World(self.arena, self.model), threads=threads, max_steps=self.max_steps,
                               goal_radius_mm=self.goal_radius_mm, noise=self.noise,
                               occlusion=self.occlusion)
 

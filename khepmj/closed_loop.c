@@ -20,7 +20,12 @@
 
 typedef struct {
   // world
-  int base_qpos;                   // qpos address of the robot's free joint
+  int base_qpos;                   // qpos address of the robot's pose
+  int pose_kind;                   // 0: a free joint (x y z qw qx qy qz), 1: planar (x y yaw)
+  int pose_nq;                     // 7 or 3: qpos entries of the pose (recorded in path)
+  int nu;                          // actuators: 2 wheels, or the planar base's 3 servos
+  double action_wheels[4][2];      // (left, right) wheel directions of the paper's four actions
+  double motor_map[3][2];          // actuator controls from wheel speeds (khepmj.motion.motor_map)
   int substeps;                    // physics steps per control step
   int nlamp;
   int range_adr[N_SENSORS];        // sensordata addresses of the 8 rangefinders
@@ -34,6 +39,16 @@ typedef struct {
   double ir_range_mm, ir_max, ir_dark_levels;
   double light_dark, light_min, light_range_mm, light_half_angle, light_depth, sensor_reach_mm;
   double wheel_speed;              // rad/s
+  // the rangefinders' rays, cast here (the model's sensors are off) where they can see something
+  int cast_rays;                   // 0: read MuJoCo's sensordata, 1: cast near obstacles, 2: cast every ray
+  int site_id[N_SENSORS], site_body;
+  double cutoff_m[N_SENSORS];
+  double ray_reach_mm;             // a ray farther than this from every obstacle reads "nothing"
+  double sensor_offset_mm;         // every sensor site lies within this of the robot's centre
+  int nbox, ndisc, nplane;
+  const double* boxes;             // (nbox, 6) mm: centre x, y, half sizes x, y, cos, sin of yaw
+  const double* discs;             // (ndisc, 3) mm: centre x, y, radius
+  const double* planes;            // (nplane, 6): a point (mm) and the unit normal
   // the run
   int max_steps;
   int noisy;
@@ -81,14 +96,105 @@ static double remainder_py(double a, double b) {
 
 static double sigmoid(double z) { return 1.0 / (1.0 + exp(-z)); }
 
-static double heading_of(const double* q) {  // q: the free joint's qpos (x y z w qx qy qz)
-  double w = q[3], qx = q[4], qy = q[5], qz = q[6];
+// wheel speed targets (left, right) for one control step from this state's readings
+// Squared distance (mm^2) from a point to the nearest obstacle footprint, but no farther than
+// the first one found under limit2 (enough to know a ray must be cast).
+static double footprint_gap2(const Episodes* e, double x, double y, double limit2) {
+  double best = INFINITY;
+  for (int i = 0; i < e->nbox && best > limit2; i++) {
+    const double* b = e->boxes + 6 * i;
+    double dx = x - b[0], dy = y - b[1];
+    double lx = fabs(dx * b[4] + dy * b[5]) - b[2], ly = fabs(-dx * b[5] + dy * b[4]) - b[3];
+    lx = lx > 0.0 ? lx : 0.0;
+    ly = ly > 0.0 ? ly : 0.0;
+    best = fmin(best, lx * lx + ly * ly);
+  }
+  for (int i = 0; i < e->ndisc && best > limit2; i++) {
+    const double* c = e->discs + 3 * i;
+    double r = hypot(x - c[0], y - c[1]) - c[2];
+    r = r > 0.0 ? r : 0.0;
+    best = fmin(best, r * r);
+  }
+  return best;
+}
+
+// Whether a ray from p (mm) along the unit vector v meets a plane within reach (mm).
+static int plane_in_reach(const Episodes* e, const double* p, const double* v, double reach) {
+  for (int i = 0; i < e->nplane; i++) {
+    const double* pl = e->planes + 6 * i;
+    double h = (p[0] - pl[0]) * pl[3] + (p[1] - pl[1]) * pl[4] + (p[2] - pl[2]) * pl[5];
+    double toward = -(v[0] * pl[3] + v[1] * pl[4] + v[2] * pl[5]);
+    // the ray meets the plane at t = h / toward: within reach when 0 <= t <= reach (either side)
+    if (h == 0.0 || (h * toward > 0.0 && fabs(h) <= reach * fabs(toward))) return 1;
+  }
+  return 0;
+}
+
+// The rangefinders' readings (m) of the state in d's kinematics, as mj_sensorPos computes them
+// (mj_ray from the site along its z axis, every geom group, static geoms, the site's body
+// excluded, capped at the cutoff), with the rays that cannot reach ray_reach_mm of any obstacle
+// left uncast: they read -1 ("nothing", as anything beyond the IR range reads).
+static void cast_ranges(const Episodes* e, const mjModel* m, mjData* d, double range_m[N_SENSORS]) {
+  if (!e->cast_rays) {
+    for (int k = 0; k < N_SENSORS; k++) range_m[k] = d->sensordata[e->range_adr[k]];
+    return;
+  }
+  double reach = e->ray_reach_mm, reach2 = reach * reach;
+  int all = e->cast_rays == 2;
+  if (!all) {  // the whole robot far from every obstacle: most steps end here
+    const double* c = d->xpos + 3 * e->site_body;
+    double around = reach + e->sensor_offset_mm;
+    all = footprint_gap2(e, c[0] * 1000.0, c[1] * 1000.0, around * around) <= around * around ? -1 : 0;
+  }
+  for (int k = 0; k < N_SENSORS; k++) {
+    const mjtNum* pos = d->site_xpos + 3 * e->site_id[k];
+    const mjtNum* mat = d->site_xmat + 9 * e->site_id[k];
+    mjtNum vec[3] = {mat[2], mat[5], mat[8]};
+    int cast = all == 1;
+    if (all == -1) {
+      double p[3] = {pos[0] * 1000.0, pos[1] * 1000.0, pos[2] * 1000.0};
+      cast = footprint_gap2(e, p[0], p[1], reach2) <= reach2 || plane_in_reach(e, p, vec, reach);
+    } else if (!cast) {
+      double p[3] = {pos[0] * 1000.0, pos[1] * 1000.0, pos[2] * 1000.0};
+      cast = plane_in_reach(e, p, vec, reach);
+    }
+    if (!cast) {
+      range_m[k] = -1.0;
+      continue;
+    }
+    int geomid;
+    mjtNum r = mj_ray(m, d, pos, vec, NULL, 1, e->site_body, &geomid, NULL);
+    double cutoff = e->cutoff_m[k];
+    range_m[k] = (cutoff > 0 && cutoff < r) ? cutoff : r;  // mju_min(cutoff, r), as MuJoCo caps it
+  }
+}
+
+// The motor command of one control step: the action's wheel speeds with the motor noise, as the
+// model's actuator controls (ctrl: nu values). khepmj.controller.wheel_speeds and World.motor_ctrl
+// are the numpy loop's same products.
+static void motor_command(const Episodes* e, int action, const double* u, double* ctrl) {
+  double wheel[2] = {e->action_wheels[action][0] * e->wheel_speed, e->action_wheels[action][1] * e->wheel_speed};
+  if (e->noisy) {
+    wheel[0] = wheel[0] * (0.95 + 0.1 * u[2 * N_SENSORS]);
+    wheel[1] = wheel[1] * (0.95 + 0.1 * u[2 * N_SENSORS + 1]);
+  }
+  if (e->pose_kind == 0) {
+    ctrl[0] = wheel[0];
+    ctrl[1] = wheel[1];
+    return;
+  }
+  for (int i = 0; i < e->nu; i++) ctrl[i] = wheel[0] * e->motor_map[i][0] + wheel[1] * e->motor_map[i][1];
+}
+
+static double heading_of(const Episodes* e, const double* q) {
+  if (e->pose_kind == 1) return remainder_py(q[2] + M_PI, 2 * M_PI) - M_PI;  // as World.poses wraps it
+  double w = q[3], qx = q[4], qy = q[5], qz = q[6];  // the free joint's (x y z w qx qy qz)
   return atan2(2.0 * (w * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));
 }
 
-// wheel speed targets (left, right) for one control step from this state's readings
-static void control(const Episodes* e, const mjData* d, const double* w, uint64_t key, int step,
-                    double x, double y, const double* q, double ctrl[2]) {
+// the actuator controls for one control step from this state's readings
+static void control(const Episodes* e, const double* range_m, const double* w, uint64_t key, int step,
+                    double x, double y, const double* q, double* ctrl) {
   double u[N_CHANNELS];
   if (e->noisy) {
     for (int c = 0; c < N_CHANNELS; c++) {
@@ -98,7 +204,7 @@ static void control(const Episodes* e, const mjData* d, const double* w, uint64_
   }
   double in[N_INPUTS];
   for (int k = 0; k < N_SENSORS; k++) {  // IR counts
-    double dist = d->sensordata[e->range_adr[k]] * 1000.0;
+    double dist = range_m[k] * 1000.0;
     int sensed = dist >= 0.0 && dist < e->ir_range_mm;
     double counts = interp(sensed ? dist : e->ir_range_mm, e->ir_curve_mm, e->ir_curve_counts);
     double ir;
@@ -118,7 +224,7 @@ static void control(const Episodes* e, const mjData* d, const double* w, uint64_
     near |= hypot(x - e->lamps_mm[2 * l], y - e->lamps_mm[2 * l + 1]) < e->light_range_mm + e->sensor_reach_mm;
   }
   if (near) {  // the heading is needed only for the light geometry
-    double heading = heading_of(q);
+    double heading = heading_of(e, q);
     double c = cos(heading), s = sin(heading);
     for (int k = 0; k < N_SENSORS; k++) {
       double px = x + c * e->sensor_pos_mm[k][0] - s * e->sensor_pos_mm[k][1];
@@ -156,14 +262,10 @@ static void control(const Episodes* e, const mjData* d, const double* w, uint64_
     z_out[1] += h * w_out[j * 2 + 1];
   }
   int high[2] = {sigmoid(z_out[0]) > 0.5, sigmoid(z_out[1]) > 0.5};
-  // the paper's actions: both high forward, both low back, first high turn right, second high turn left
-  double left = high[0] ? 1.0 : -1.0, right = high[1] ? 1.0 : -1.0;
-  ctrl[0] = left * e->wheel_speed;
-  ctrl[1] = right * e->wheel_speed;
-  if (e->noisy) {
-    ctrl[0] = ctrl[0] * (0.95 + 0.1 * u[2 * N_SENSORS]);
-    ctrl[1] = ctrl[1] * (0.95 + 0.1 * u[2 * N_SENSORS + 1]);
-  }
+  // the paper's actions (khepmj.motion): both high forward, both low back, first high turn right,
+  // second high turn left
+  static const int action_of[4] = {1, 3, 2, 0};  // indexed by 2 * first + second
+  motor_command(e, action_of[2 * high[0] + high[1]], u, ctrl);
 }
 
 // mjfBatchFunc: one whole episode of simulation `sim`
@@ -171,22 +273,23 @@ static void episode(const mjModel* m, mjData* d, int sim, void* arg) {
   const Episodes* e = (const Episodes*)arg;
   const double* w = e->genomes + e->genome[sim] * (N_INPUTS * N_HIDDEN + N_HIDDEN * 2);
   const double* q = d->qpos + e->base_qpos;
-  double* path = e->path ? e->path + (size_t)sim * (e->max_steps + 1) * 7 : NULL;
+  double* path = e->path ? e->path + (size_t)sim * (e->max_steps + 1) * e->pose_nq : NULL;
   memcpy(d->qpos, e->qpos0 + (size_t)sim * e->nq, sizeof(double) * e->nq);
   mju_zero(d->qvel, m->nv);
-  mj_forward(m, d);  // the sensors at the start
+  mj_forward(m, d);
+  double range_m[N_SENSORS];
+  cast_ranges(e, m, d, range_m);  // the sensors at the start
   int step = 0;
   for (;; step++) {
-    if (path) memcpy(path + (size_t)step * 7, q, sizeof(double) * 7);
+    if (path) memcpy(path + (size_t)step * e->pose_nq, q, sizeof(double) * e->pose_nq);
     double x = q[0] * 1000.0, y = q[1] * 1000.0;
     double dist = hypot(x - e->goal_mm[0], y - e->goal_mm[1]);
     if (dist < e->goal_radius_mm || step >= e->max_steps) break;
-    double ctrl[2];
-    control(e, d, w, e->key[sim], step, x, y, q, ctrl);
-    d->ctrl[0] = ctrl[0];
-    d->ctrl[1] = ctrl[1];
-    // mj_step leaves the sensors of the state it started from, as the lockstep loop reads them
+    control(e, range_m, w, e->key[sim], step, x, y, q, d->ctrl);
+    // mj_step leaves the kinematics (and MuJoCo's sensors) of the state it started from: the
+    // rays are cast there, as the lockstep loop reads the rangefinders
     for (int k = 0; k < e->substeps; k++) mj_step(m, d);
+    cast_ranges(e, m, d, range_m);
   }
   e->steps[sim] = step;
   e->final_xy_m[2 * sim] = q[0];

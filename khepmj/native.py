@@ -37,7 +37,9 @@ class Episodes(ctypes.Structure):
     """Mirror of the C struct Episodes (field for field, same order)."""
 
     _fields_ = [
-        ("base_qpos", ctypes.c_int), ("substeps", ctypes.c_int), ("nlamp", ctypes.c_int),
+        ("base_qpos", ctypes.c_int), ("pose_kind", ctypes.c_int), ("pose_nq", ctypes.c_int), ("nu", ctypes.c_int),
+        ("action_wheels", (ctypes.c_double * 2) * 4), ("motor_map", (ctypes.c_double * 2) * 3),
+        ("substeps", ctypes.c_int), ("nlamp", ctypes.c_int),
         ("range_adr", ctypes.c_int * 8),
         ("sensor_pos_mm", (ctypes.c_double * 2) * 8), ("sensor_angle", ctypes.c_double * 8),
         ("lamps_mm", ctypes.POINTER(ctypes.c_double)), ("goal_mm", ctypes.c_double * 2),
@@ -46,6 +48,11 @@ class Episodes(ctypes.Structure):
         ("light_dark", ctypes.c_double), ("light_min", ctypes.c_double), ("light_range_mm", ctypes.c_double),
         ("light_half_angle", ctypes.c_double), ("light_depth", ctypes.c_double),
         ("sensor_reach_mm", ctypes.c_double), ("wheel_speed", ctypes.c_double),
+        ("cast_rays", ctypes.c_int), ("site_id", ctypes.c_int * 8), ("site_body", ctypes.c_int),
+        ("cutoff_m", ctypes.c_double * 8), ("ray_reach_mm", ctypes.c_double), ("sensor_offset_mm", ctypes.c_double),
+        ("nbox", ctypes.c_int), ("ndisc", ctypes.c_int), ("nplane", ctypes.c_int),
+        ("boxes", ctypes.POINTER(ctypes.c_double)), ("discs", ctypes.POINTER(ctypes.c_double)),
+        ("planes", ctypes.POINTER(ctypes.c_double)),
         ("max_steps", ctypes.c_int), ("noisy", ctypes.c_int), ("goal_radius_mm", ctypes.c_double),
         ("genomes", ctypes.POINTER(ctypes.c_double)), ("genome", ctypes.POINTER(ctypes.c_int64)),
         ("key", ctypes.POINTER(ctypes.c_uint64)), ("qpos0", ctypes.POINTER(ctypes.c_double)),
@@ -143,21 +150,56 @@ def _ptr(a: np.ndarray, ctype):
     return a.ctypes.data_as(ctypes.POINTER(ctype))
 
 
+# How the native loop reads the rangefinders. "skip" (the default): MuJoCo's sensors are off (the
+# world's evaluator_model) and the loop casts each ray itself only when its site lies within the
+# IR range (plus a margin) of an obstacle's footprint: a farther ray reads "nothing" whatever it
+# would hit. "all": cast every ray (the same readings; tests/test_simulator.py compares). "mujoco":
+# MuJoCo's own rangefinders in mj_step (the numpy loop's way; the timing before issue 11).
+RAY_MODES = ("mujoco", "skip", "all")
+RAY_MARGIN_MM = 1.0  # a ray's reach beyond the IR range, against rounding
+
+
+def _sensor_offset_mm(world) -> float:
+    return float(np.hypot(world.sensor_pos_mm[:, 0], world.sensor_pos_mm[:, 1]).max()) + RAY_MARGIN_MM
+
+
 def run_episodes(lib, world, genomes: np.ndarray, genome: np.ndarray, keys: np.ndarray, qpos0: np.ndarray,
-                 max_steps: int, goal_radius_mm: float, noisy: bool, threads: int, trajectory: bool):
-    """(steps (n,), final x, y in m (n, 2), free-joint qpos per step (n, max_steps + 1, 7) or None)."""
+                 max_steps: int, goal_radius_mm: float, noisy: bool, threads: int, trajectory: bool,
+                 rays: str = "skip"):
+    """(steps (n,), final x, y in m (n, 2), the robot's pose qpos per step (n, max_steps + 1, pose_nq) or None)."""
     n = len(genome)
-    m = world.model
+    obstacles = world.ray_obstacles() if rays == "skip" else None
+    if rays == "skip" and obstacles is None:
+        rays = "all"  # some geom is not a fixed upright box, cylinder, sphere or plane
+    m = world.model if rays == "mujoco" else world.evaluator_model
+    boxes, discs, planes = obstacles if obstacles is not None else (np.zeros((0, 6)), np.zeros((0, 3)),
+                                                                    np.zeros((0, 6)))
     arrays = dict(genomes=np.ascontiguousarray(genomes, dtype=np.float64),
                   genome=np.ascontiguousarray(genome, dtype=np.int64),
                   key=np.ascontiguousarray(keys, dtype=np.uint64),
                   qpos0=np.ascontiguousarray(qpos0, dtype=np.float64),
-                  lamps=np.ascontiguousarray(world.lamps_mm, dtype=np.float64))
+                  lamps=np.ascontiguousarray(world.lamps_mm, dtype=np.float64),
+                  boxes=np.ascontiguousarray(boxes, dtype=np.float64),
+                  discs=np.ascontiguousarray(discs, dtype=np.float64),
+                  planes=np.ascontiguousarray(planes, dtype=np.float64))
     steps = np.zeros(n, dtype=np.int64)
     final = np.zeros((n, 2))
-    path = np.zeros((n, max_steps + 1, 7)) if trajectory else None
+    path = np.zeros((n, max_steps + 1, world.pose_nq)) if trajectory else None
     e = Episodes()
     e.base_qpos, e.substeps, e.nlamp = world.base_qpos, motion.SUBSTEPS, len(world.lamps_mm)
+    e.pose_kind, e.pose_nq, e.nu = int(world.robot_model == "planar"), world.pose_nq, m.nu
+    for a in range(4):
+        e.action_wheels[a][:] = [float(v) for v in motion.ACTION_WHEELS[a]]
+    for i in range(m.nu):
+        e.motor_map[i][:] = [float(v) for v in world.motor_map[i]]
+    e.cast_rays = RAY_MODES.index(rays)
+    e.site_id[:] = [int(s) for s in world.sensor_site]
+    e.site_body = world.chassis_body
+    e.cutoff_m[:] = [float(c) for c in world.rangefinder_cutoff]
+    e.ray_reach_mm, e.sensor_offset_mm = sensors.IR_RANGE_MM + RAY_MARGIN_MM, _sensor_offset_mm(world)
+    e.nbox, e.ndisc, e.nplane = len(boxes), len(discs), len(planes)
+    e.boxes, e.discs = _ptr(arrays["boxes"], ctypes.c_double), _ptr(arrays["discs"], ctypes.c_double)
+    e.planes = _ptr(arrays["planes"], ctypes.c_double)
     e.range_adr[:] = [int(a) for a in world.rangefinder_adr]
     for k in range(8):
         e.sensor_pos_mm[k][:] = [float(v) for v in world.sensor_pos_mm[k]]

@@ -106,13 +106,18 @@ class BatchSimulator:
 
     native: run the C loop (None: when it builds; False: always the numpy loop). The
     numpy loop cuts a batch into one shard per core, run by worker processes
-    (khepmj.workers); a small batch, or threads=1, runs in this process.
+    (khepmj.workers); a small batch, or threads=1, runs in this process. native_rays: how the
+    C loop reads the rangefinders (khepmj.native.RAY_MODES; the same readings every way).
     """
 
     def __init__(self, world: World | None = None, threads: int | None = None,
                  max_steps: int = MAX_STEPS, goal_radius_mm: float = GOAL_RADIUS_MM,
-                 noise: bool = True, occlusion: bool = False, native: bool | None = None):
+                 noise: bool = True, occlusion: bool = False, native: bool | None = None,
+                 native_rays: str = "skip"):
         self.world = world if world is not None else World()
+        if native_rays not in native_lib.RAY_MODES:
+            raise KhepmjError(f"native_rays={native_rays!r} is not one of {', '.join(native_lib.RAY_MODES)}")
+        self.native_rays = native_rays
         self.threads = int(threads or os.cpu_count() or 1)
         self.max_steps = int(max_steps)
         self.goal_radius_mm = float(goal_radius_mm)
@@ -128,7 +133,7 @@ class BatchSimulator:
         if self.threads > 1 and self._native is None:
             kwargs = dict(max_steps=self.max_steps, goal_radius_mm=self.goal_radius_mm,
                           noise=self.noise, occlusion=self.occlusion, native=False)
-            self._workers = Workers(self.threads, str(self.world.arena_path), kwargs)
+            self._workers = Workers(self.threads, self.world, kwargs)
 
     @property
     def loop(self) -> str:
@@ -182,7 +187,7 @@ class BatchSimulator:
         try:
             steps, final_m, paths = native_lib.run_episodes(
                 self._native, self.world, genomes, jobs.genome, noise.job_keys(jobs.noise_seed), qpos0,
-                self.max_steps, self.goal_radius_mm, self.noise, self.threads, trajectory)
+                self.max_steps, self.goal_radius_mm, self.noise, self.threads, trajectory, self.native_rays)
         except RuntimeError as exc:
             raise KhepmjError(str(exc)) from None
         # distances and headings in numpy, exactly as the numpy loop computes them
@@ -191,7 +196,7 @@ class BatchSimulator:
         out.reached[:] = out.final_distance_mm < self.goal_radius_mm
         if trajectory:
             for i in range(n):
-                out.trajectories[i] = np.stack(poses(paths[i, :steps[i] + 1], 0), -1)
+                out.trajectories[i] = np.stack(self.world.poses(paths[i, :steps[i] + 1], 0), -1)
         return out
 
     def _evaluate_here(self, genomes: np.ndarray, jobs: Jobs, trajectory: bool) -> Outcomes:
@@ -256,7 +261,7 @@ class LockstepBatch:
         return np.concatenate([self._time[ids].reshape(len(ids), -1), self._qpos[ids], self._qvel[ids]], axis=1)
 
     def pose(self):
-        self.x, self.y, self.heading = poses(self._qpos[self._ids], self.world.base_qpos)
+        self.x, self.y, self.heading = self.world.poses(self._qpos[self._ids])
 
     def pose_array(self):
         return np.stack([self.x, self.y, self.heading], -1)
@@ -296,20 +301,13 @@ class LockstepBatch:
         self.apply(controller.wheel_speeds(controller.actions(out), motor_u))
 
     def apply(self, wheel_speeds):
-        """One control step of physics with these wheel speed targets (A, 2) in rad/s."""
-        self._ctrl[self._ids] = wheel_speeds
+        """One control step of physics with these wheel speed targets (A, 2) in rad/s (the world
+        turns them into its model's actuator controls)."""
+        self._ctrl[self._ids] = self.world.motor_ctrl(wheel_speeds)
         self._physics.step(self._ids, nstep=motion.SUBSTEPS)
         # the sensors of the state the step started from, as mj_step (and rollout) record them
         self.ranges = self._sensordata[np.ix_(self._ids, self.world.rangefinder_adr)]
         self.pose()
-
-
-def poses(qpos: np.ndarray, q: int):
-    """x mm, y mm, heading rad of robots whose free joint starts at column q of qpos rows."""
-    x = qpos[:, q] * 1000.0
-    y = qpos[:, q + 1] * 1000.0
-    w, qx, qy, qz = qpos[:, q + 3], qpos[:, q + 4], qpos[:, q + 5], qpos[:, q + 6]
-    return x, y, np.arctan2(2.0 * (w * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
 
 
 def distance_to(goal_mm, x_mm, y_mm) -> np.ndarray:

@@ -19,14 +19,13 @@ import numpy as np
 _SIM = None  # the worker process's own simulator
 
 
-def _init(arena: str, kwargs: dict) -> None:
+def _init(world, kwargs: dict) -> None:
     global _SIM
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     threading.Thread(target=_exit_with_parent, args=(os.getppid(),), daemon=True).start()
     from khepmj.simulator import BatchSimulator
-    from khepmj.world import World
 
-    _SIM = BatchSimulator(World(arena), threads=1, **kwargs)
+    _SIM = BatchSimulator(world, threads=1, **kwargs)  # the world was recompiled here from its files
 
 
 def _exit_with_parent(parent: int) -> None:
@@ -43,15 +42,15 @@ def _evaluate(genomes, jobs, trajectory):
 class Workers:
     """A pool of `n` worker processes, started on first use."""
 
-    def __init__(self, n: int, arena: str, kwargs: dict):
-        self.n, self.arena, self.kwargs = n, arena, kwargs
+    def __init__(self, n: int, world, kwargs: dict):
+        self.n, self.world, self.kwargs = n, world, kwargs
         self._pool = None
 
     def map(self, genomes: np.ndarray, shards: list, trajectory: bool) -> list:
         if self._pool is None:
             ctx = multiprocessing.get_context("spawn")  # fork would copy MuJoCo's and Ray's threads
             self._pool = ProcessPoolExecutor(self.n, mp_context=ctx, initializer=_init,
-                                             initargs=(self.arena, self.kwargs))
+                                             initargs=(self.world, self.kwargs))
         futures = [self._pool.submit(_evaluate, genomes, shard, trajectory) for shard in shards]
         return [f.result() for f in futures]
 

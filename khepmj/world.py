@@ -5,6 +5,7 @@ plain layout a user can edit). Units here: MuJoCo's metres inside the model,
 millimetres at every method of World.
 """
 
+import copy
 from pathlib import Path
 
 import mujoco
@@ -17,6 +18,10 @@ from khepmj.geometry import Footprints
 
 ROOT = Path(__file__).resolve().parent.parent
 ROBOT_XML = ROOT / "models" / "khepera.xml"
+# the robot models a run can choose (config key world.model): the wheeled Khepera, and a
+# planar base with the same chassis and sensors that MuJoCo steps about 2.5x cheaper
+ROBOT_MODELS = {"wheeled": ROBOT_XML, "planar": ROOT / "models" / "khepera-planar.xml"}
+DEFAULT_MODEL = "wheeled"
 ARENA_DIR = ROOT / "arena"
 DEFAULT_ARENA = ARENA_DIR / "paper.xml"
 
@@ -27,6 +32,11 @@ START_CLEARANCE_MM = 35.0
 GRID_MM = 5.0
 ARENA_MEMORY = "256K"  # mjData arena: contacts and constraints of one small robot
 N_SENSORS = 8
+# what each model's actuators are, in the order both closed loops write ctrl
+MOTORS = {"wheeled": ("motor_left", "motor_right"), "planar": ("forward", "lateral", "turn")}
+# Exact speed-ups (the same trajectories bit for bit, tests/test_simulator.py): no BVH midphase
+# (a handful of primitive geoms) and no island discovery (one robot is one island).
+SPEED_FLAGS = int(mujoco.mjtDisableBit.mjDSBL_MIDPHASE) | int(mujoco.mjtDisableBit.mjDSBL_ISLAND)
 
 
 def resolve_arena(arena) -> Path:
@@ -47,9 +57,12 @@ def resolve_arena(arena) -> Path:
 class World:
     """A compiled robot-in-arena model and the arena's plan-view geometry."""
 
-    def __init__(self, arena=None):
+    def __init__(self, arena=None, model: str = DEFAULT_MODEL):
+        if model not in ROBOT_MODELS:
+            raise KhepmjError(f"robot model {model!r} is not one of: {', '.join(ROBOT_MODELS)}")
+        self.robot_model = model
         self.arena_path = resolve_arena(arena)
-        self.mjcf_root = _compose(self.arena_path)
+        self.mjcf_root = _compose(self.arena_path, model)
         try:
             self.model = mujoco.MjModel.from_xml_string(
                 self.mjcf_root.to_xml_string(), self.mjcf_root.get_assets()
@@ -61,7 +74,10 @@ class World:
         # No solver warm start: a step then depends on the state alone, so a rollout cut into
         # any number of calls (one per control step, as the evaluator makes) is bit-identical
         # to one continuous rollout; with it, the cold start of every call would leak in.
-        self.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_WARMSTART)
+        self.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_WARMSTART) | SPEED_FLAGS
+        if model == "planar":  # it has no floor contact: nothing holds it against gravity, nor needs to
+            self.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_GRAVITY)
+        self._evaluator_model = None
         self._read_robot()
         self._read_lamps()
         self.footprints = _footprints(self.model, self._robot_bodies, self.arena_path)
@@ -71,19 +87,30 @@ class World:
     # --- robot -------------------------------------------------------------------
     def _read_robot(self):
         m = self.model
-        frame = int(m.body_parentid[m.body(ROBOT_PREFIX + "chassis").id])  # holds the free joint
+        chassis = m.body(ROBOT_PREFIX + "chassis").id
+        if self.robot_model == "wheeled":
+            frame = int(m.body_parentid[chassis])  # holds the free joint
+            kinds = [mujoco.mjtJoint.mjJNT_FREE]
+        else:  # the chassis holds slide x, slide y and the yaw hinge
+            frame = chassis
+            kinds = [mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_HINGE]
         self._robot_bodies = {b for b in range(m.nbody) if _root_is(m, b, frame)}
+        self.chassis_body = chassis
         base = int(m.body_jntadr[frame])
-        if base < 0 or m.jnt_type[base] != mujoco.mjtJoint.mjJNT_FREE:
+        found = [int(m.jnt_type[base + k]) for k in range(len(kinds))] if base >= 0 else []
+        if found != [int(k) for k in kinds] or m.body_weldid[m.body_parentid[frame]] != 0:
             raise KhepmjError(f"arena file {self.arena_path}: the robot must stand free on the floor, "
                               "not inside a body of the arena")
         self.base_qpos = int(m.jnt_qposadr[base])
-        # both closed loops write the controls as (left, right) = ctrl[0], ctrl[1]
+        # the robot's pose in qpos: the free joint's (x y z qw qx qy qz) or the planar (x y yaw)
+        self.pose_nq = 7 if self.robot_model == "wheeled" else 3
+        # both closed loops write the controls in this order (world.motor_ctrl)
         motors = [m.actuator(i).name for i in range(m.nu)]
-        if motors != [ROBOT_PREFIX + "motor_left", ROBOT_PREFIX + "motor_right"]:
+        if motors != [ROBOT_PREFIX + n for n in MOTORS[self.robot_model]]:
             extra = ", ".join(n for n in motors if not n.startswith(ROBOT_PREFIX)) or "?"
             raise KhepmjError(f"arena file {self.arena_path}: has actuators of its own ({extra}); "
-                              "an arena holds none, the robot's two wheel motors are the only ones")
+                              "an arena holds none, the robot's motors are the only ones")
+        self.motor_map = motion.motor_map(self.robot_model)
         self.base_dof = int(m.jnt_dofadr[base])
         self.state_spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
         self.nstate = mujoco.mj_stateSize(m, self.state_spec)
@@ -98,6 +125,82 @@ class World:
         self.rangefinder_adr = np.array(
             [m.sensor_adr[m.sensor(f"{ROBOT_PREFIX}ir{i}").id] for i in range(N_SENSORS)]
         )
+        self.sensor_site = np.array([s.id for s in sites])
+        self.rangefinder_cutoff = np.array([m.sensor_cutoff[m.sensor(f"{ROBOT_PREFIX}ir{i}").id]
+                                            for i in range(N_SENSORS)])
+
+    # --- how an action moves the robot, and where it is ----------------------------
+    def motor_ctrl(self, wheel_speeds: np.ndarray) -> np.ndarray:
+        """Actuator controls (B, nu) from wheel speed targets (B, 2) (left, right) in rad/s.
+
+        The wheeled model's actuators are the wheels; the planar model's are its base
+        velocities, the differential drive's (khepmj.motion.motor_map). The C loop computes
+        the same products (closed_loop.c, motor_command).
+        """
+        if self.robot_model == "wheeled":
+            return wheel_speeds
+        k = self.motor_map
+        return wheel_speeds[:, 0:1] * k[None, :, 0] + wheel_speeds[:, 1:2] * k[None, :, 1]
+
+    def poses(self, qpos: np.ndarray, q: int | None = None):
+        """x mm, y mm, heading rad (in [-pi, pi)) of qpos rows whose robot pose starts at column q
+        (default: the robot's place in the model's qpos)."""
+        q = self.base_qpos if q is None else q
+        x = qpos[:, q] * 1000.0
+        y = qpos[:, q + 1] * 1000.0
+        if self.robot_model == "planar":
+            return x, y, (qpos[:, q + 2] + np.pi) % (2 * np.pi) - np.pi
+        w, qx, qy, qz = qpos[:, q + 3], qpos[:, q + 4], qpos[:, q + 5], qpos[:, q + 6]
+        return x, y, np.arctan2(2.0 * (w * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
+
+    def pose_qpos(self, x_mm: float, y_mm: float, heading: float) -> np.ndarray:
+        """The robot's pose as its qpos entries (pose_nq,), at rest on the floor."""
+        if self.robot_model == "planar":
+            return np.array([x_mm / 1000.0, y_mm / 1000.0, heading])
+        return np.array([x_mm / 1000.0, y_mm / 1000.0, 0.0, np.cos(heading / 2), 0.0, 0.0, np.sin(heading / 2)])
+
+    @property
+    def evaluator_model(self) -> mujoco.MjModel:
+        """The model with MuJoCo's sensors off, for the native loop, which casts the rangefinders'
+        rays itself only where they can see something (closed_loop.c, ray_obstacles)."""
+        if self._evaluator_model is None:
+            self._evaluator_model = copy.copy(self.model)
+            self._evaluator_model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+        return self._evaluator_model
+
+    def ray_obstacles(self):
+        """What a rangefinder ray could hit, for the native loop's test of whether to cast it.
+
+        (boxes (n, 6): centre x, y mm, half sizes mm, cos, sin of yaw; discs (m, 3): centre mm,
+        radius mm; planes (k, 6): a point mm and the unit normal), or None when some geom
+        outside the robot is neither an upright box, cylinder or sphere, a plane, nor static:
+        then every ray is cast. Visual geoms count too: rays see them.
+        """
+        m = self.model
+        data = mujoco.MjData(m)
+        mujoco.mj_kinematics(m, data)
+        boxes, discs, planes = [], [], []
+        for g in range(m.ngeom):
+            if int(m.geom_bodyid[g]) in self._robot_bodies:
+                continue
+            if m.body_weldid[m.geom_bodyid[g]] != 0:
+                return None  # a moving geom: its footprint is not fixed
+            kind, pos = int(m.geom_type[g]), data.geom_xpos[g] * 1000.0
+            mat = data.geom_xmat[g].reshape(3, 3)
+            if kind == mujoco.mjtGeom.mjGEOM_PLANE:
+                planes.append([*pos, *mat[:, 2]])
+            elif kind == mujoco.mjtGeom.mjGEOM_SPHERE:
+                discs.append([pos[0], pos[1], m.geom_size[g][0] * 1000.0])
+            elif kind in (mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_CYLINDER) and abs(mat[2, 2]) >= 0.999:
+                if kind == mujoco.mjtGeom.mjGEOM_CYLINDER:
+                    discs.append([pos[0], pos[1], m.geom_size[g][0] * 1000.0])
+                else:
+                    yaw = np.arctan2(mat[1, 0], mat[0, 0])
+                    boxes.append([pos[0], pos[1], *(m.geom_size[g][:2] * 1000.0), np.cos(yaw), np.sin(yaw)])
+            else:
+                return None
+        return (np.array(boxes, dtype=float).reshape(-1, 6), np.array(discs, dtype=float).reshape(-1, 3),
+                np.array(planes, dtype=float).reshape(-1, 6))
 
     def _read_lamps(self):
         m = self.model
@@ -190,8 +293,7 @@ class World:
         states = np.empty((x.size, self.nstate))
         q = self.base_qpos
         for i, (xi, yi, hi) in enumerate(zip(x.ravel(), y.ravel(), h.ravel())):
-            data.qpos[q:q + 3] = (xi / 1000.0, yi / 1000.0, 0.0)
-            data.qpos[q + 3:q + 7] = (np.cos(hi / 2), 0.0, 0.0, np.sin(hi / 2))
+            data.qpos[q:q + self.pose_nq] = self.pose_qpos(xi, yi, hi)
             mujoco.mj_getState(self.model, data, states[i], self.state_spec)
         return states
 
@@ -202,22 +304,23 @@ class World:
 
     def __reduce__(self):
         # a world travels (to a worker process) as its arena file and is recompiled there
-        return (World, (str(self.arena_path),))
+        return (World, (str(self.arena_path), self.robot_model))
 
 
-def _compose(arena_path: Path) -> mjcf.RootElement:
+def _compose(arena_path: Path, model: str = DEFAULT_MODEL) -> mjcf.RootElement:
     try:
         arena = mjcf.from_path(str(arena_path))
     except Exception as exc:  # lxml and dm_control raise several kinds
         raise KhepmjError(f"arena file {arena_path}: not valid MJCF: {_first_line(exc)}") from None
-    robot = mjcf.from_path(str(ROBOT_XML))
+    robot = mjcf.from_path(str(ROBOT_MODELS[model]))
     # the floor touches only the wheels and casters (contact bit 2): the chassis never
     # reaches it, and skipping that pair every step is free speed
     for geom in arena.worldbody.find_all("geom"):
         if geom.type == "plane":
             geom.contype, geom.conaffinity = 2, 2
     frame = arena.worldbody.attach(robot)
-    frame.add("freejoint", name="base")
+    if model == "wheeled":  # the planar model carries its own three joints
+        frame.add("freejoint", name="base")
     # a small arena: rollout resets each robot's mjData once per control step, and
     # resetting the default 13 MB arena costs more than the physics step itself
     arena.size.memory = ARENA_MEMORY

@@ -21,3 +21,14 @@ def empty_world():
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+@pytest.fixture(scope="session", params=["wheeled", "planar"])
+def model_empty_world(request):
+    """The empty arena with each robot model (world.model)."""
+    return World("empty", model=request.param)
+
+
+@pytest.fixture(scope="session")
+def planar_paper_world():
+    return World("paper", model="planar")

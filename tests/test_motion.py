@@ -1,4 +1,4 @@
-"""Motion calibrated to Khepera Simulator 2.0: 5 mm per forward step, 0.2 rad per turn step."""
+"""Motion calibrated to Khepera Simulator 2.0: 5 mm per forward step, 0.2 rad per turn step, on both models."""
 
 import numpy as np
 import pytest
@@ -17,12 +17,13 @@ def _drive(world, action, steps=40, start=(500.0, 500.0, 0.3)):
     for _ in range(steps):
         batch.apply(controller.wheel_speeds(np.array([action]), None))
         poses.append(batch.pose_array()[0])
-        heights.append(batch.state[0, q + 2] * 1000)
+        # the planar base has no height: it never leaves the plane
+        heights.append(batch.state[0, q + 2] * 1000 if world.robot_model == "wheeled" else 0.0)
     return np.array(poses), np.array(heights), batch
 
 
-def test_forward_moves_5mm_per_step(empty_world):
-    poses, heights, _ = _drive(empty_world, motion.FORWARD)
+def test_forward_moves_5mm_per_step(model_empty_world):
+    poses, heights, _ = _drive(model_empty_world, motion.FORWARD)
     step = np.hypot(*np.diff(poses[:, :2], axis=0).T)
     assert np.median(step[5:]) == pytest.approx(5.0, rel=0.10)
     direction = np.arctan2(*(poses[-1, 1::-1] - poses[5, 1::-1]))
@@ -30,29 +31,31 @@ def test_forward_moves_5mm_per_step(empty_world):
     assert np.abs(heights).max() < 3.0
 
 
-def test_back_is_forward_reversed(empty_world):
-    fwd, _, _ = _drive(empty_world, motion.FORWARD)
-    back, _, _ = _drive(empty_world, motion.BACK)
+def test_back_is_forward_reversed(model_empty_world):
+    fwd, _, _ = _drive(model_empty_world, motion.FORWARD)
+    back, _, _ = _drive(model_empty_world, motion.BACK)
     np.testing.assert_allclose(back[-1, :2] - back[0, :2], -(fwd[-1, :2] - fwd[0, :2]), atol=2.0)
 
 
 @pytest.mark.parametrize("action,sign", [(motion.TURN_LEFT, 1), (motion.TURN_RIGHT, -1)])
-def test_turns_on_the_spot(empty_world, action, sign):
-    poses, _, _ = _drive(empty_world, action)
+def test_turns_on_the_spot(model_empty_world, action, sign):
+    poses, _, _ = _drive(model_empty_world, action)
     dyaw = np.diff(np.unwrap(poses[:, 2]))
     assert np.median(dyaw[5:]) * sign == pytest.approx(0.2, rel=0.15)
     drift = np.hypot(*np.diff(poses[:, :2], axis=0).T)
     assert drift.max() < 2.0
 
 
-def test_walls_stop_the_robot_upright(empty_world):
+def test_walls_stop_the_robot_upright(model_empty_world):
     """Driving into a wall for 300 steps: never through it, never flipped, never off the floor."""
-    poses, heights, batch = _drive(empty_world, motion.FORWARD, steps=300, start=(500.0, 900.0, np.pi / 2))
+    poses, heights, batch = _drive(model_empty_world, motion.FORWARD, steps=300, start=(500.0, 900.0, np.pi / 2))
     # the soft contact lets the 27.5 mm chassis press a few mm into the 20 mm wall, never through
     assert poses[:, 1].max() < 1000 - 27.5 + 6.0
     assert poses[-1, 1] > 900
     assert np.abs(heights).max() < 5.0
-    q = empty_world.qpos_offset + empty_world.base_qpos
-    w, x, y, z = batch.state[0, q + 3:q + 7]
-    up_z = 1 - 2 * (x * x + y * y)
-    assert up_z > 0.95, "not tipped over"
+    if model_empty_world.robot_model == "wheeled":
+        q = model_empty_world.qpos_offset + model_empty_world.base_qpos
+        w, x, y, z = batch.state[0, q + 3:q + 7]
+        up_z = 1 - 2 * (x * x + y * y)
+        assert up_z > 0.95, "not tipped over"
+

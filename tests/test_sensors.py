@@ -1,4 +1,4 @@
-"""Sensor curves against a wall and a lamp, with the shapes of Khepera Simulator 2.0."""
+"""Sensor curves against a wall and a lamp, with the shapes of Khepera Simulator 2.0, on both models."""
 
 import numpy as np
 import pytest
@@ -15,11 +15,11 @@ def _readings(world, x, y, heading, noisy=False, step=0):
     return batch.readings(step)
 
 
-def test_ir_against_a_wall_falls_monotonically(empty_world):
+def test_ir_against_a_wall_falls_monotonically(model_empty_world):
     # front sensors (2, 3) facing the east wall (inner face at x = 1000 mm), site 24.5 mm ahead
     gaps = np.array([2.0, 5.0, 10.0, 20.0, 30.0, 40.0, 50.0, 58.0, 70.0, 90.0])
     x = 1000.0 - 24.5 - gaps
-    ir, _, _ = _readings(empty_world, x, np.full_like(x, 500.0), np.zeros_like(x))
+    ir, _, _ = _readings(model_empty_world, x, np.full_like(x, 500.0), np.zeros_like(x))
     front = ir[:, 2]
     assert front[0] > 1000, "about 1023 touching"
     assert np.all(np.diff(front) <= 0), "monotone"
@@ -27,23 +27,23 @@ def test_ir_against_a_wall_falls_monotonically(empty_world):
     assert ir[:, 6].max() == 0, "the back sensors see nothing"
 
 
-def test_ir_noise_shape(empty_world):
-    ir, _, _ = _readings(empty_world, np.full(200, 500.0), np.full(200, 500.0), np.zeros(200), noisy=True)
+def test_ir_noise_shape(model_empty_world):
+    ir, _, _ = _readings(model_empty_world, np.full(200, 500.0), np.full(200, 500.0), np.zeros(200), noisy=True)
     assert ir.min() >= 0 and ir.max() <= 6, "nothing in range reads 0..6"
     x = np.full(200, 1000.0 - 24.5 - 20.0)
-    ir, _, _ = _readings(empty_world, x, np.full(200, 500.0), np.zeros(200), noisy=True)
+    ir, _, _ = _readings(model_empty_world, x, np.full(200, 500.0), np.zeros(200), noisy=True)
     clean = np.interp(20.0, sensors.IR_CURVE_MM, sensors.IR_CURVE_COUNTS)
     assert ir[:, 2].min() >= 0.9 * clean - 1 and ir[:, 2].max() <= 1.1 * clean + 1
     assert ir[:, 2].std() > 10
 
 
-def test_light_curve_against_the_lamp(empty_world):
-    lamp = empty_world.goal_mm
+def test_light_curve_against_the_lamp(model_empty_world):
+    lamp = model_empty_world.goal_mm
     # robot west of the lamp facing it: front sensors 2, 3 look straight at it
     d = np.array([5.0, 60.0, 120.0, 200.0, 240.0, 260.0, 400.0])
     x = lamp[0] - 24.5 - d
     # sensor 2 sits 5.5 mm left of the axis: put it on the lamp's line
-    _, light, _ = _readings(empty_world, x, np.full_like(x, lamp[1] - 5.5), np.zeros_like(x))
+    _, light, _ = _readings(model_empty_world, x, np.full_like(x, lamp[1] - 5.5), np.zeros_like(x))
     front = light[:, 2]
     assert front[0] < 100, "about 50 facing the lamp close up"
     assert np.all(np.diff(front[:6]) > 0), "dimmer with distance"
@@ -51,14 +51,14 @@ def test_light_curve_against_the_lamp(empty_world):
     assert light[:, 6].max() == pytest.approx(500.0), "the back sensors face away: dark"
     # 60 degrees off axis: nothing
     xy, direction = sensors.sensor_poses(np.array([lamp[0] - 100.0]), np.array([lamp[1]]),
-                                         np.array([np.deg2rad(61)]), empty_world.sensor_pos_mm,
-                                         empty_world.sensor_angle)
-    off = sensors.light_readings(xy, direction, empty_world.lamps_mm, None)
+                                         np.array([np.deg2rad(61)]), model_empty_world.sensor_pos_mm,
+                                         model_empty_world.sensor_angle)
+    off = sensors.light_readings(xy, direction, model_empty_world.lamps_mm, None)
     assert off[0, 2] == pytest.approx(500.0)
 
 
-def test_light_noise_is_5_percent(empty_world):
-    _, light, _ = _readings(empty_world, np.full(300, 300.0), np.full(300, 300.0), np.zeros(300), noisy=True)
+def test_light_noise_is_5_percent(model_empty_world):
+    _, light, _ = _readings(model_empty_world, np.full(300, 300.0), np.full(300, 300.0), np.zeros(300), noisy=True)
     assert light.min() >= 475 and light.max() <= 525 and light.std() > 5
 
 

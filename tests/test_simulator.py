@@ -91,15 +91,19 @@ def _lamp_jobs(world, rng, n):
     return Jobs.make(np.arange(len(x)) % 40, x, y, rng.uniform(-np.pi, np.pi, len(x)), rng.integers(0, 2**62, len(x)))
 
 
-@pytest.mark.parametrize("arena,noise", [("paper", True), ("paper", False), ("ks-T", True)])
-def test_native_loop_is_the_numpy_loop(arena, noise, rng, monkeypatch):
-    """The C loop and the numpy loop give the same outcomes and paths, bit for bit."""
+@pytest.mark.parametrize("arena,noise,model", [("paper", True, "wheeled"), ("paper", False, "wheeled"),
+                                               ("ks-T", True, "wheeled"), ("paper", True, "planar"),
+                                               ("ks-T", True, "planar")])
+def test_native_loop_is_the_numpy_loop(arena, noise, model, rng, monkeypatch):
+    """The C loop and the numpy loop give the same outcomes and paths, bit for bit, on each model
+    (the C loop casting its own rays where they can see something, the numpy loop reading
+    MuJoCo's rangefinders)."""
     from khepmj import simulator
     from khepmj.world import World
 
     monkeypatch.setattr(simulator, "NATIVE_CHUNK_JOBS", 16)  # several native calls per batch
 
-    world = World(arena)
+    world = World(arena, model=model)
     genomes = rng.normal(0, 1, (40, GENOME_LENGTH))
     genomes[:20, -34:] += 1.5  # output weights biased to 'forward': many reach the goal
     jobs = _lamp_jobs(world, rng, 160)
@@ -145,3 +149,25 @@ def test_a_cached_build_that_does_not_load_is_rebuilt(tmp_path, monkeypatch):
     path.write_bytes(b"not a library")
     assert native.load() is not None
     assert path.read_bytes()[:4] == b"\x7fELF"
+
+
+@pytest.mark.parametrize("model", ["wheeled", "planar"])
+def test_skipped_rays_read_what_cast_rays_read(model, rng):
+    """The C loop leaves uncast the rays that cannot reach an obstacle within the IR range: the
+    same paths as casting every ray, and as MuJoCo's own rangefinders, near and far from walls."""
+    from khepmj.world import World
+
+    world = World("paper", model=model)
+    genomes = rng.normal(0, 1, (40, GENOME_LENGTH))
+    near = _lamp_jobs(world, rng, 60)  # starts near the L-shaped wall, the lamp and the walls
+    pts = world.sample_free(rng, 60)
+    jobs = Jobs.concatenate([near, Jobs.make(np.arange(60) % 30, pts[:, 0], pts[:, 1],
+                                             rng.uniform(-np.pi, np.pi, 60), rng.integers(0, 2**62, 60))])
+    out = {rays: BatchSimulator(world, threads=2, max_steps=300, native=True, native_rays=rays)
+           .evaluate(genomes, jobs, trajectory=True) for rays in ("skip", "all", "mujoco")}
+    gaps = np.concatenate([world.clearance_mm(t[:, 0], t[:, 1]) for t in out["all"].trajectories])
+    assert gaps.min() < 30 and gaps.max() > 200, "robots touching obstacles, and far from all of them"
+    for rays in ("skip", "mujoco"):
+        np.testing.assert_array_equal(out[rays].steps, out["all"].steps)
+        for ta, tb in zip(out[rays].trajectories, out["all"].trajectories):
+            np.testing.assert_array_equal(ta, tb)
