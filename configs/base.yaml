@@ -4,6 +4,10 @@ seed: 0
 generations: 100
 arena: paper                 # arena/paper.xml; any arena file path works (arena/README.md)
 
+world:
+  model: wheeled             # not in the paper: 'planar' slides the same chassis and sensors on x, y, yaw
+                             # joints instead of wheels, 2.5x cheaper to simulate (docs/MODEL.md)
+
 evaluation:
   max_steps: 2000            # "the robot stops when the number of moves reaches 2,000"
   goal_radius_mm: 50         # not in the paper: the 55 mm robot touches the lamp's 34 mm base

@@ -24,6 +24,13 @@ def _rng(lo=None, hi=None, lo_open=False):
 
 
 @dataclass
+class World:
+    # the robot model (khepmj.world.ROBOT_MODELS): the wheeled Khepera, or a planar base with
+    # the same chassis and sensors (docs/MODEL.md; about 2.5x cheaper to simulate)
+    model: str = field(default="wheeled", metadata={"choices": ("wheeled", "planar")})
+
+
+@dataclass
 class Evaluation:
     max_steps: int = field(default=2000, metadata=_rng(1))
     goal_radius_mm: float = field(default=50.0, metadata=_rng(0, lo_open=True))
@@ -88,6 +95,7 @@ class Config:
     seed: int = field(default=0, metadata=_rng(0))
     generations: int = field(default=100, metadata=_rng(1))
     arena: str = "paper"
+    world: World = field(default_factory=World)
     evaluation: Evaluation = field(default_factory=Evaluation)
     robots: Robots = field(default_factory=Robots)
     patterns: Patterns = field(default_factory=Patterns)

@@ -91,8 +91,7 @@ class TopDownView:
     def pose(self, x_mm: float, y_mm: float, heading: float) -> None:
         q = self.world.base_qpos
         self.data.qpos[:] = self.world.model.qpos0  # wheels at 0
-        self.data.qpos[q:q + 3] = (x_mm / 1000.0, y_mm / 1000.0, 0.0)
-        self.data.qpos[q + 3:q + 7] = (np.cos(heading / 2), 0.0, 0.0, np.sin(heading / 2))
+        self.data.qpos[q:q + self.world.pose_nq] = self.world.pose_qpos(x_mm, y_mm, heading)
         mujoco.mj_kinematics(self.world.model, self.data)
 
     def frame(self, path: np.ndarray, step: int) -> np.ndarray:

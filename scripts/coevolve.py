@@ -88,7 +88,7 @@ def main(argv=None):
     from khepmj.runs import RunDir, default_dir
     from khepmj.world import World
 
-    world = World(cfg.arena)
+    world = World(cfg.arena, model=cfg.world.model)
     if cfg.coevolution.scheme == "ga_fixed":
         world.check_start(*cfg.coevolution.fixed_start[:2], "coevolution.fixed_start")
     if rundir is None:
@@ -98,7 +98,8 @@ def main(argv=None):
         state = rundir.load_checkpoint() or initial_state(cfg, world)
         rundir.truncate(state.generation)
     ev = cfg.evaluation
-    settings = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise, ev.occlusion)
+    settings = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise, ev.occlusion,
+                                 cfg.world.model)
     backend = make_backend(cfg.run.backend, settings, cfg.run.threads, cfg.run.ray_address, world,
                            cfg.run.ray_actors)
     evolution = Evolution(cfg, world, backend.evaluate)
@@ -139,7 +140,7 @@ def finish(cfg, world, rundir, state, video, plots):
 
         ev = cfg.evaluation
         sim = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise,
-                                ev.occlusion).build(cfg.run.threads, world)
+                                ev.occlusion, cfg.world.model).build(cfg.run.threads, world)
         if cfg.run.grid_png:
             res = render.write_grid_png(state.best, world, rundir.path / "grid.png",
                                         trials=cfg.run.grid_trials, seed=cfg.seed, simulator=sim)

@@ -17,6 +17,7 @@ def main(argv=None):
     p.add_argument("--trials", type=int, default=10, help="runs from every start point (paper: 10)")
     p.add_argument("--json", type=Path, help="also write the results here")
     p.add_argument("--arena", help="arena file (default: the run's)")
+    p.add_argument("--model", choices=["wheeled", "planar"], help="robot model (default: the run's world.model)")
     p.add_argument("--seed", type=int, default=0, help="noise seed of the test")
     p.add_argument("--threads", type=int)
     p.add_argument("--backend", choices=["local", "ray"], default="local")
@@ -34,7 +35,7 @@ def main(argv=None):
 
     if args.trials < 1:
         raise KhepmjError(f"--trials {args.trials}: must be at least 1")
-    arena, max_steps, goal, noise, occl = args.arena, 2000, 50.0, True, False
+    arena, max_steps, goal, noise, occl, model = args.arena, 2000, 50.0, True, False, args.model
     if args.source.is_dir():
         rundir = RunDir.open(args.source)
         cfg = rundir.config()
@@ -42,6 +43,7 @@ def main(argv=None):
         arena = arena or cfg.get("arena")
         max_steps, goal = ev.get("max_steps", 2000), ev.get("goal_radius_mm", 50.0)
         noise, occl = ev.get("noise", True), ev.get("occlusion", False)
+        model = model or (cfg.get("world") or {}).get("model", "wheeled")
         genome = rundir.best_genome()
     elif args.source.is_file():
         try:
@@ -52,8 +54,9 @@ def main(argv=None):
     else:
         raise KhepmjError(f"{args.source}: no such run folder or controller file")
     genome = check_genomes(genome)[0]
-    world = World(arena)
-    backend = make_backend(args.backend, SimulatorSettings(str(world.arena_path), max_steps, goal, noise, occl),
+    world = World(arena, model=model or "wheeled")
+    settings = SimulatorSettings(str(world.arena_path), max_steps, goal, noise, occl, world.robot_model)
+    backend = make_backend(args.backend, settings,
                            args.threads, args.ray_address, world)
     try:
         res = success_rate(genome, world, args.trials, args.seed, evaluate=backend.evaluate)

@@ -50,6 +50,7 @@ def parse_args(argv=None) -> argparse.Namespace:
     p.add_argument("--out", help="video file: .mp4 (H.264) or .gif")
     p.add_argument("--grid-png", help="picture of the 100-start success test: .png")
     p.add_argument("--arena", help="arena file or name (default: the run's, else paper)")
+    p.add_argument("--model", choices=["wheeled", "planar"], help="robot model (default: the run's world.model)")
     p.add_argument("--starts", action="append",
                    help=f"a number N of spread test points (default {render.DEFAULT_STARTS}), or "
                         "x,y,heading triples in mm, mm, rad; repeat or separate with ';'")
@@ -132,7 +133,7 @@ def main(argv=None) -> int:
     if not args.out and not args.grid_png:
         raise KhepmjError("nothing to do: give --out FILE.mp4|FILE.gif and/or --grid-png FILE.png")
     genome, config = load_source(args.source)
-    world = World(args.arena or _run_arena(config, args.source))
+    world = World(args.arena or _run_arena(config, args.source), model=args.model or _run_model(config))
     steps = args.steps if args.steps is not None else _run_max_steps(config)
     if steps < 1:
         raise KhepmjError(f"--steps {steps}: give 1 or more control steps")
@@ -157,6 +158,11 @@ def _run_arena(config: dict, source: str):
         if beside.exists():
             return beside
     return arena
+
+
+def _run_model(config: dict) -> str:
+    world = config.get("world") or {}
+    return world.get("model", "wheeled") if isinstance(world, dict) else "wheeled"
 
 
 def _run_max_steps(config: dict) -> int:

@@ -93,6 +93,20 @@ def test_episode_is_the_evaluators_job(genome_kind, action, reward, max_steps):
         assert rewards.sum() + A * (B_MM - 100.0) == pytest.approx(out.fitness[0], abs=1e-9)
 
 
+def test_planar_episode_is_the_evaluators_job(planar_paper_world):
+    """The environment on the planar model: the same poses as the evaluator's job, bit for bit."""
+    genome = np.random.default_rng(3).normal(0.0, 2.0, controller.GENOME_LENGTH)
+    env = KheperaEnv(planar_paper_world, random=5, max_steps=150)
+    last, poses, _ = run_controller(env, genome, "discrete")
+    x, y, h = env.start
+    with BatchSimulator(planar_paper_world, max_steps=150) as sim:
+        out = sim.evaluate(genome, Jobs.make(0, x, y, h, env.noise_seed), trajectory=True)
+    assert env.steps == out.steps[0]
+    assert np.array_equal(poses, out.trajectories[0])
+    assert np.ptp(poses[:, :2], axis=0).max() > 10.0
+    assert env.render(48, 64).shape == (48, 64, 3)
+
+
 def episodes(env: KheperaEnv, n: int, actions: np.ndarray):
     """Starts, noise seeds and every observation of n episodes under a fixed action sequence."""
     starts, seeds, obs = [], [], []

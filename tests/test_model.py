@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from khepmj.errors import KhepmjError
-from khepmj.world import ROBOT_XML, World
+from khepmj.world import ROBOT_MODELS, ROBOT_XML, World
 
 
 def test_robot_compiles_alone_with_named_parts():
@@ -89,3 +89,41 @@ def test_start_inside_obstacle_refused(paper_world):
     with pytest.raises(KhepmjError, match="outside the walls"):
         paper_world.check_start(-100, 500)
     paper_world.check_start(500, 500)
+
+
+def test_planar_model_has_the_same_chassis_and_sensors():
+    wheeled = mujoco.MjModel.from_xml_path(str(ROBOT_XML))
+    m = mujoco.MjModel.from_xml_path(str(ROBOT_MODELS["planar"]))
+    assert [m.joint(i).name for i in range(m.njnt)] == ["x", "y", "yaw"]
+    assert list(m.jnt_type) == [mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_HINGE]
+    assert [m.actuator(i).name for i in range(m.nu)] == ["forward", "lateral", "turn"]
+    assert m.body_subtreemass[0] == pytest.approx(wheeled.body_subtreemass[0])
+    for i in range(8):
+        np.testing.assert_array_equal(m.site(f"ir{i}").pos, wheeled.site(f"ir{i}").pos)
+        np.testing.assert_array_equal(m.site(f"ir{i}").quat, wheeled.site(f"ir{i}").quat)
+        assert m.sensor(f"ir{i}").cutoff == wheeled.sensor(f"ir{i}").cutoff
+    for name in ("chassis", "chassis_visual"):
+        np.testing.assert_array_equal(m.geom(name).size, wheeled.geom(name).size)
+
+
+def test_planar_world_poses_and_motors(planar_paper_world):
+    w = planar_paper_world
+    assert w.pose_nq == 3 and w.model.nq == 3
+    qpos = w.initial_states(300.0, 200.0, 3.5)[:, w.qpos_offset:w.qpos_offset + w.model.nq]
+    x, y, heading = w.poses(qpos)
+    assert (x[0], y[0]) == pytest.approx((300.0, 200.0)) and heading[0] == pytest.approx(3.5 - 2 * np.pi)
+    ctrl = w.motor_ctrl(np.array([[10.0, 10.0], [-10.0, 10.0]]))
+    assert ctrl.shape == (2, 3) and ctrl[0, 0] > 0 and ctrl[0, 2] == 0 and ctrl[1, 0] == 0 and ctrl[1, 2] > 0
+    assert (ctrl[:, 1] == 0).all(), "no sideways command"
+
+
+def test_world_model_config_key(tmp_path):
+    from khepmj import config
+
+    cfg, _ = config.load(5, overrides=["world.model=planar"])
+    assert cfg.world.model == "planar" and cfg.to_dict()["world"] == {"model": "planar"}
+    assert config.load(5)[0].world.model == "wheeled"
+    with pytest.raises(KhepmjError, match="'world.model' = 'tracked' is not one of wheeled, planar"):
+        config.load(5, overrides=["world.model=tracked"])
+    with pytest.raises(KhepmjError, match="robot model 'tracked' is not one of: wheeled, planar"):
+        World("paper", model="tracked")

@@ -59,6 +59,16 @@ def test_mp4_has_the_frames_and_the_robot_moves_as_recorded(paper_world, forward
     assert 0.12 < np.hypot(*moved_px) / 96 < 0.25
 
 
+def test_planar_video_poses_the_recorded_path(planar_paper_world, forward, tmp_path):
+    out = tmp_path / "planar.mp4"
+    n = render.write_video(forward, planar_paper_world, out, starts=START, max_steps=40, size=(96, 96),
+                           every=1, hold_s=0)
+    frames = iio.imread(out, index=None)
+    assert n == 41 and frames.shape == (41, 96, 96, 3)
+    first, last = robot_centroid(frames[0]), robot_centroid(frames[-1])
+    assert first is not None and last is not None and np.hypot(*(last - first)) > 10
+
+
 def test_gif_from_spread_test_points(paper_world, forward, tmp_path):
     out = tmp_path / "run.gif"
     n = render.write_video(forward, paper_world, out, starts=2, max_steps=10, size=(64, 48), fps=20,
