@@ -77,6 +77,8 @@ class World:
         self.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_WARMSTART) | SPEED_FLAGS
         if model == "planar":  # it has no floor contact: nothing holds it against gravity, nor needs to
             self.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_GRAVITY)
+            # its servos are stable explicitly (kv dt / m = 0.75 < 2), and Euler is 7 % cheaper
+            self.model.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER
         self._evaluator_model = None
         self._read_robot()
         self._read_lamps()

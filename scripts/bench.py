@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Throughput of the evaluator against MuJoCo's own limit, and whole generations at the paper's sizes.
 
-    python scripts/bench.py --json bench.json            # evaluator: closed vs open loop vs naive
+    python scripts/bench.py --json bench.json            # evaluator, both robot models: closed vs open loop
     python scripts/bench.py --generations 5 8 --json g.json   # time generations of methods 5 and 8
 """
 
@@ -30,14 +30,14 @@ def _jobs(world, n, seed=0):
 
 
 def record_controls(world, genomes, jobs, steps):
-    """Each control step's wheel commands (B, 2) as the evaluator chooses them (the numpy loop, which
+    """Each control step's actuator controls (B, nu) as the evaluator chooses them (the numpy loop, which
     chooses the same as the native one: tests/test_simulator.py)."""
     from khepmj import simulator
 
     record, apply = [], simulator.LockstepBatch.apply
 
     def spy(batch, speeds):
-        record.append(np.array(speeds))
+        record.append(np.array(batch.world.motor_ctrl(speeds)))
         return apply(batch, speeds)
 
     simulator.LockstepBatch.apply = spy
@@ -47,6 +47,16 @@ def record_controls(world, genomes, jobs, steps):
     finally:
         simulator.LockstepBatch.apply = apply
     return record
+
+
+def world_before(arena, model):
+    """The world as it was before issue 11: MuJoCo's BVH midphase and island discovery on (the native
+    loop then reads MuJoCo's rangefinders: native_rays='mujoco')."""
+    from khepmj.world import SPEED_FLAGS, World
+
+    world = World(arena, model=model)
+    world.model.opt.disableflags &= ~SPEED_FLAGS
+    return world
 
 
 def closed_loop(sim, genomes, jobs):
@@ -105,64 +115,90 @@ def naive(world, genomes, jobs, steps):
     return total / (time.perf_counter() - t)
 
 
+def model_bench(args, model, threads, genomes_jobs=None):
+    """One robot model: the closed loop on all cores and on one, against its open loop (and, for the
+    wheeled model, against the same loop as it was before issue 11, measured in the same run)."""
+    import statistics
+
+    from khepmj.simulator import BatchSimulator
+    from khepmj.world import World
+
+    world = World(args.arena, model=model)
+    genomes, jobs = genomes_jobs or _jobs(world, args.batch)
+    # the goal radius is ~0 so every robot runs all its steps: the same work as the open loop
+    controls = record_controls(world, genomes, jobs, args.steps)
+    kw = dict(max_steps=args.steps, goal_radius_mm=1e-9)
+    sims = {"closed": BatchSimulator(world, threads=threads, **kw), "closed1": BatchSimulator(world, threads=1, **kw)}
+    if args.before:
+        old = world_before(args.arena, model)
+        sims["before"] = BatchSimulator(old, threads=threads, native_rays="mujoco", **kw)
+        sims["before1"] = BatchSimulator(old, threads=1, native_rays="mujoco", **kw)
+    reps = {k: [] for k in [*sims, "open", "open1"]}
+    for _ in range(args.repeats):  # interleaved, so machine noise hits all alike
+        for name, sim in sims.items():
+            reps[name].append(closed_loop(sim, genomes, jobs))
+            if name in ("closed", "closed1"):
+                key = "open" if name == "closed" else "open1"
+                reps[key].append(open_loop(world, jobs, threads if name == "closed" else 1, controls))
+    med = {k: statistics.median(v) for k, v in reps.items()}
+    res = {"closed_loop_control_steps_per_s": med["closed"], "open_loop_control_steps_per_s": med["open"],
+           "ratio_to_open_loop": med["closed"] / med["open"],
+           "closed_loop_1_thread_control_steps_per_s": med["closed1"],
+           "open_loop_1_thread_control_steps_per_s": med["open1"],
+           "ratio_to_open_loop_1_thread": med["closed1"] / med["open1"],
+           "thread_scaling": med["closed"] / med["closed1"],
+           "open_loop_thread_scaling": med["open"] / med["open1"], "loop": sims["closed"].loop}
+    if args.before:
+        res.update({"before_closed_loop_control_steps_per_s": med["before"],
+                    "before_closed_loop_1_thread_control_steps_per_s": med["before1"],
+                    "speedup_1_thread_vs_before": med["closed1"] / med["before1"],
+                    "speedup_vs_before": med["closed"] / med["before"]})
+    return res, world, genomes, jobs
+
+
 def evaluator_bench(args):
     import os
     import statistics
 
     import mujoco
 
-    from khepmj.world import World
-
-    world = World(args.arena)
-    threads = args.threads or os.cpu_count()
-    genomes, jobs = _jobs(world, args.batch)
-    reps = {"closed": [], "closed1": [], "open": [], "open1": [], "numpy": []}
     from khepmj.simulator import BatchSimulator
 
-    # the goal radius is ~0 so every robot runs all its steps: the same work as the open loop
-    controls = record_controls(world, genomes, jobs, args.steps)
+    threads = args.threads or os.cpu_count()
+    models = {}
+    for model in args.models:
+        print(f"model {model} ...", file=sys.stderr, flush=True)
+        models[model], world, genomes, jobs = model_bench(args, model, threads)
+        if model == args.models[0]:
+            default = (world, genomes, jobs)
+    world, genomes, jobs = default
+    res = dict(models[args.models[0]])
+    # the numpy loop and the naive loop, for the first (default) model
     kw = dict(max_steps=args.steps, goal_radius_mm=1e-9)
-    sims = {"closed": BatchSimulator(world, threads=threads, **kw), "closed1": BatchSimulator(world, threads=1, **kw),
-            "numpy": BatchSimulator(world, threads=threads, native=False, **kw)}
-    sims["numpy"].evaluate(genomes, jobs.take(slice(0, 200)))  # start its worker processes
-    for _ in range(args.repeats):  # interleaved, so machine noise hits all alike
-        reps["closed"].append(closed_loop(sims["closed"], genomes, jobs))
-        reps["open"].append(open_loop(world, jobs, threads, controls))
-        reps["closed1"].append(closed_loop(sims["closed1"], genomes, jobs))
-        reps["open1"].append(open_loop(world, jobs, 1, controls))
-        reps["numpy"].append(closed_loop(sims["numpy"], genomes, jobs))
-    loop = sims["closed"].loop
-    for sim in sims.values():
-        sim.close()
-    small = jobs.take(slice(0, 4))
-    naive_rate = statistics.median(naive(world, genomes, small, args.steps) for _ in range(args.repeats))
-    med = {k: statistics.median(v) for k, v in reps.items()}
-    res = {
-        "closed_loop_control_steps_per_s": med["closed"],
-        "open_loop_control_steps_per_s": med["open"],
-        "ratio_to_open_loop": med["closed"] / med["open"],
+    with BatchSimulator(world, threads=threads, native=False, **kw) as numpy_sim:
+        numpy_sim.evaluate(genomes, jobs.take(slice(0, 200)))  # start its worker processes
+        numpy_rate = statistics.median(closed_loop(numpy_sim, genomes, jobs) for _ in range(args.repeats))
+    naive_rate = statistics.median(naive(world, genomes, jobs.take(slice(0, 4)), args.steps)
+                                   for _ in range(args.repeats)) if world.robot_model == "wheeled" else float("nan")
+    res.update({
         "naive_control_steps_per_s": naive_rate,
-        "speedup_vs_naive": med["closed"] / naive_rate,
-        "closed_loop_1_thread_control_steps_per_s": med["closed1"],
-        "thread_scaling": med["closed"] / med["closed1"],
-        # what the machine itself gives: MuJoCo's open loop on all threads over one
-        "open_loop_thread_scaling": med["open"] / med["open1"],
-        "loop": loop,
-        "numpy_loop_control_steps_per_s": med["numpy"],
-        "numpy_loop_ratio_to_open_loop": med["numpy"] / med["open"],
+        "speedup_vs_naive": res["closed_loop_control_steps_per_s"] / naive_rate,
+        "numpy_loop_control_steps_per_s": numpy_rate,
+        "numpy_loop_ratio_to_open_loop": numpy_rate / res["open_loop_control_steps_per_s"],
+        "model": world.robot_model, "models": models,
         "threads": threads, "batch": args.batch, "steps_per_job": args.steps, "repeats": args.repeats,
         "arena": world.arena_path.name, "mujoco_version": mujoco.__version__,
-        "python": platform.python_version(),
-    }
-    print(f"{'what':44s} {'control steps/s':>16s}")
-    for k in ("closed_loop_control_steps_per_s", "open_loop_control_steps_per_s",
-              "closed_loop_1_thread_control_steps_per_s", "numpy_loop_control_steps_per_s",
-              "naive_control_steps_per_s"):
-        print(f"{k:44s} {res[k]:16,.0f}")
-    print(f"{'loop':44s} {loop:>16s}")
-    for k in ("ratio_to_open_loop", "speedup_vs_naive", "thread_scaling", "open_loop_thread_scaling",
+        "python": platform.python_version(), "load_average_after": os.getloadavg(),
+    })
+    for model, r in models.items():
+        print(f"--- model {model}")
+        for k, v in r.items():
+            print(f"{k:48s} {v:16,.2f}" if isinstance(v, float) else f"{k:48s} {v:>16}")
+    print(f"--- model {world.robot_model}: the numpy and naive loops")
+    for k in ("numpy_loop_control_steps_per_s", "naive_control_steps_per_s", "speedup_vs_naive",
               "numpy_loop_ratio_to_open_loop"):
-        print(f"{k:44s} {res[k]:16.2f}")
+        print(f"{k:48s} {res[k]:16,.2f}")
+    print(f"load average after the run: {os.getloadavg()}")
     return res
 
 
@@ -209,6 +245,10 @@ def main():
     p.add_argument("--steps", type=int, default=300, help="control steps per job")
     p.add_argument("--threads", type=int)
     p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--models", nargs="+", default=["wheeled", "planar"], choices=["wheeled", "planar"],
+                   help="robot models to time (the first also gets the numpy and naive loops)")
+    p.add_argument("--no-before", dest="before", action="store_false",
+                   help="skip timing the loop as it was before issue 11 (MuJoCo's rangefinders, midphase, islands)")
     p.add_argument("--generations", type=int, nargs="+", metavar=("G", "METHOD"),
                    help="time G generations of each METHOD at the paper's sizes")
     args = p.parse_args()

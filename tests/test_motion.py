@@ -59,3 +59,21 @@ def test_walls_stop_the_robot_upright(model_empty_world):
         up_z = 1 - 2 * (x * x + y * y)
         assert up_z > 0.95, "not tipped over"
 
+
+
+def test_full_speed_reversals_every_step_are_stable(model_empty_world):
+    """Forward and back in turn, every step, at full speed: the robot stays put and on the floor."""
+    world = model_empty_world
+    sim = BatchSimulator(world, threads=1, noise=False)
+    w_in, w_out = controller.split(np.zeros((1, controller.GENOME_LENGTH)))
+    batch = LockstepBatch(sim, w_in, w_out, Jobs.make(0, 500.0, 500.0, 0.3, 0))
+    poses = []
+    for k in range(200):
+        batch.apply(controller.wheel_speeds(np.array([motion.FORWARD if k % 2 == 0 else motion.BACK]), None))
+        poses.append(batch.pose_array()[0])
+    poses = np.array(poses)
+    assert np.isfinite(batch.state).all()
+    # 1000 mm of commanded travel each way; the force-limited start of each step lets the robot
+    # creep the way it went first: about 55 mm (wheeled) and 140 mm (planar) over the 200 steps
+    assert np.hypot(*(poses[-1, :2] - [500.0, 500.0])) < 200.0
+    assert np.abs(np.diff(np.unwrap(poses[:, 2]))).max() < 0.05, "reversals do not spin it"
