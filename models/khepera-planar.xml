@@ -31,11 +31,13 @@
       <joint name="x" type="slide" axis="1 0 0"/>
       <joint name="y" type="slide" axis="0 1 0"/>
       <joint name="yaw" type="hinge" axis="0 0 1"/>
-      <!-- the wheeled model's collision sphere, frictionless (the wheels' traction is the
-           servos' now), stiff, with a 1 mm margin: a full-speed hit (5 mm a step) presses it
-           under 2 mm into a wall, and pushing on it rests 1 mm short of it (IR reads touching) -->
+      <!-- the wheeled model's collision sphere and friction, stiff, with a 1 mm margin: a
+           full-speed hit (5 mm a step) presses it under 2 mm into a wall, and pushing on it
+           rests 1 mm short of it (IR reads touching). With the wall's friction it turns to face
+           a wall it meets at an angle and stops there, as the wheeled robot does; frictionless,
+           it slid along walls, and controllers evolved on it did not transfer (docs/MODEL.md) -->
       <geom name="chassis" type="sphere" size="0.0275" pos="0 0 0.017" mass="0" group="3"
-            condim="1" priority="1" solimp="0.99 0.999 0.001" margin="0.001"/>
+            condim="3" friction="1 0.005 0.0001" priority="1" solimp="0.99 0.999 0.001" margin="0.001"/>
       <!-- the disc carries the whole robot's 67 g: chassis 55 g, wheels 2 x 5 g, casters 2 x 1 g -->
       <geom name="chassis_visual" type="cylinder" size="0.0275 0.013" pos="0 0 0.017"
             contype="0" conaffinity="0" mass="0.067"/>

@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""What single changes to the model's options cost or save, and whether they are exact.
+
+MuJoCo's open loop (one `mujoco.rollout` call on one thread) of the evaluator's robots
+under the very controls the closed loop chose (scripts/bench.py's record_controls), once
+per variant, interleaved over repeats; a variant is exact when every final state equals
+the reference's bit for bit. The reference is the model as it was before issue 11
+(midphase and island discovery on); `speed` is World's exact set (SPEED_FLAGS).
+
+    python scripts/bench_physics.py                       # the wheeled model, every variant
+    python scripts/bench_physics.py --model planar base speed speed+nosensor speed+nocontact
+"""
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+
+D = mujoco.mjtDisableBit
+FLAGS = {"nosensor": D.mjDSBL_SENSOR, "nomidphase": D.mjDSBL_MIDPHASE, "noisland": D.mjDSBL_ISLAND,
+         "nospring": D.mjDSBL_SPRING, "nodamper": D.mjDSBL_DAMPER, "noclamp": D.mjDSBL_CLAMPCTRL,
+         "nocontact": D.mjDSBL_CONTACT, "noeq": D.mjDSBL_EQUALITY}
+VARIANTS = ["base", "speed", "nosensor", "nomidphase", "noisland", "dense", "iter3", "euler", "filter",
+            "elliptic", "cg", "tol", "nospring+nodamper", "noclamp", "speed+nosensor", "speed+nosensor+dense"]
+
+
+def variant(world, name: str) -> mujoco.MjModel:
+    from khepmj.world import SPEED_FLAGS
+
+    m = mujoco.MjModel.from_xml_string(world.mjcf_root.to_xml_string(), world.mjcf_root.get_assets())
+    m.opt.timestep, m.opt.integrator = world.model.opt.timestep, world.model.opt.integrator
+    m.opt.disableflags = world.model.opt.disableflags & ~SPEED_FLAGS
+    for part in name.split("+"):
+        if part == "base":
+            pass
+        elif part == "speed":
+            m.opt.disableflags |= SPEED_FLAGS
+        elif part in FLAGS:
+            m.opt.disableflags |= int(FLAGS[part])
+        elif part == "dense":
+            m.opt.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
+        elif part == "iter3":
+            m.opt.iterations = 3
+        elif part == "euler":
+            m.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER
+        elif part == "elliptic":
+            m.opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+        elif part == "cg":
+            m.opt.solver = mujoco.mjtSolver.mjSOL_CG
+        elif part == "tol":
+            m.opt.tolerance = 1e-6
+        elif part == "filter":  # wheels and casters touch only the floor (bit 2), the chassis only walls
+            for g in range(m.ngeom):
+                n = m.geom(g).name
+                if ("wheel" in n and "visual" not in n) or "caster" in n:
+                    m.geom_contype[g], m.geom_conaffinity[g] = 2, 2
+        else:
+            raise SystemExit(f"unknown variant part {part!r} (accepted: base, speed, {', '.join(FLAGS)}, dense, "
+                             "iter3, euler, elliptic, cg, tol, filter)")
+    return m
+
+
+def main() -> int:
+    import bench
+    from mujoco import rollout
+
+    from khepmj.world import World
+
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("variants", nargs="*", default=VARIANTS, help="'+'-joined parts")
+    p.add_argument("--model", default="wheeled", choices=["wheeled", "planar"])
+    p.add_argument("--batch", type=int, default=200)
+    p.add_argument("--steps", type=int, default=300)
+    p.add_argument("--repeats", type=int, default=5)
+    args = p.parse_args()
+    world = World("paper", model=args.model)
+    genomes, jobs = bench._jobs(world, args.batch)
+    ctrl = np.stack(bench.record_controls(world, genomes, jobs, args.steps), axis=1)
+    s0 = world.initial_states(jobs.x_mm, jobs.y_mm, jobs.heading)
+    models = {n: variant(world, n) for n in dict.fromkeys(["base", *args.variants])}
+    times, finals = {n: [] for n in models}, {}
+    with rollout.Rollout(nthread=0) as r:
+        for _ in range(args.repeats):
+            for n, m in models.items():
+                t = time.perf_counter()
+                states, _ = r.rollout([m] * len(s0), [mujoco.MjData(m)], s0, ctrl)
+                times[n].append((time.perf_counter() - t) / ctrl.size * ctrl.shape[-1] * 1e6)
+                finals[n] = states[:, -1]
+    base = statistics.median(times["base"])
+    print(f"{args.model} model, {args.batch} robots x {args.steps} steps, 1 thread, median of {args.repeats}")
+    for n in models:
+        med = statistics.median(times[n])
+        dev = np.abs(finals[n][:, 1:3] - finals["base"][:, 1:3]).max() * 1000
+        print(f"{n:28s} {med:6.2f} us per robot-step  x{base / med:5.2f}  "
+              f"exact {bool(np.array_equal(finals[n], finals['base']))!s:5s}  largest x, y change {dev:.3g} mm")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

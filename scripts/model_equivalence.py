@@ -1,0 +1,148 @@
+#!/usr/bin/env python3
+"""Do the two robot models evolve and test the same? Evidence for world.model: planar.
+
+For each method and seed, runs the same co-evolution config once on each robot model
+(world.model wheeled and planar), then tests each run's best controller on both models
+(the paper's success rate: 100 test start points x trials), and prints a table:
+
+    python scripts/model_equivalence.py --methods 2 8 --seeds 0 1 2 \\
+        --set generations=20 --set robots.population=30 --set patterns.population=8 \\
+        --set evaluation.max_steps=1000 --trials 2 --json equivalence.json
+
+The issue's full check (best controllers of methods 2, 5, 8 within 5 points on both models;
+10 seeds of method 2 on each model, means within each other's 95 % intervals) is
+
+    python scripts/model_equivalence.py --methods 2 5 8 --seeds 0 1 2 3 4 5 6 7 8 9 --trials 10
+
+(hours at the paper's sizes: docs/PERFORMANCE.md projects them).
+"""
+
+import argparse
+import json
+import math
+import statistics
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from khepmj.cli import run  # noqa: E402
+
+MODELS = ("wheeled", "planar")
+# two-sided 95 % Student t quantiles by degrees of freedom (1..30); beyond, the normal's
+T95 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145,
+       2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048,
+       2.045, 2.042]
+
+
+def interval95(values: list[float]) -> tuple[float, float, float]:
+    """(mean, low, high) of a 95 % t interval of the mean (low = high = mean for one value)."""
+    mean = statistics.fmean(values)
+    if len(values) < 2:
+        return mean, mean, mean
+    t = T95[len(values) - 2] if len(values) - 1 <= len(T95) else 1.96
+    half = t * statistics.stdev(values) / math.sqrt(len(values))
+    return mean, mean - half, mean + half
+
+
+def evolve(method: int, seed: int, model: str, overrides: list[str], preset: str | None, threads: int | None):
+    """The best controller of one run, and the run's wall time."""
+    from khepmj import config
+    from khepmj.backends import LocalBackend, SimulatorSettings
+    from khepmj.coevolution import Evolution, initial_state
+    from khepmj.world import World
+
+    cfg, _ = config.load(method, overrides=[*overrides, f"seed={seed}", f"world.model={model}"], preset=preset)
+    world = World(cfg.arena, model=model)
+    ev = cfg.evaluation
+    settings = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise, ev.occlusion, model)
+    backend = LocalBackend(settings, threads, world)
+    t0 = time.perf_counter()
+    try:
+        evolution = Evolution(cfg, world, backend.evaluate)
+        state = initial_state(cfg, world)
+        while state.generation < cfg.generations:
+            state, _ = evolution.step(state)
+    finally:
+        backend.close()
+    return state.best, time.perf_counter() - t0, cfg
+
+
+def test_on(genome, cfg, model: str, trials: int, threads: int | None) -> float:
+    from khepmj.protocol import success_rate
+    from khepmj.simulator import BatchSimulator
+    from khepmj.world import World
+
+    ev = cfg.evaluation
+    world = World(cfg.arena, model=model)
+    with BatchSimulator(world, threads=threads, max_steps=ev.max_steps, goal_radius_mm=ev.goal_radius_mm,
+                        noise=ev.noise, occlusion=ev.occlusion) as sim:
+        return success_rate(genome, world, trials, seed=cfg.seed, simulator=sim)["success_rate"]
+
+
+def summarise(rows: list[dict]) -> dict:
+    """Per method and training model: each test model's mean rate and 95 % interval; and the checks."""
+    out = {}
+    for method in sorted({r["method"] for r in rows}):
+        mine = [r for r in rows if r["method"] == method]
+        cell = {}
+        for trained in MODELS:
+            for tested in MODELS:
+                rates = [r[f"rate_on_{tested}"] for r in mine if r["trained_on"] == trained]
+                if rates:
+                    cell[f"trained_{trained}_tested_{tested}"] = dict(zip(("mean", "low", "high"), interval95(rates)))
+        gaps = [abs(r["rate_on_wheeled"] - r["rate_on_planar"]) for r in mine]
+        cell["max_gap_points"] = 100 * max(gaps)
+        cell["all_within_5_points"] = bool(max(gaps) <= 0.05)
+        own = [cell.get(f"trained_{m}_tested_{m}") for m in MODELS]
+        if all(own):
+            a, b = own
+            cell["means_within_each_others_95_interval"] = bool(b["low"] <= a["mean"] <= b["high"]
+                                                                and a["low"] <= b["mean"] <= a["high"])
+        out[str(method)] = cell
+    return out
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--methods", type=int, nargs="+", default=[2, 8])
+    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="config overrides for every run, e.g. generations=20")
+    p.add_argument("--preset", help="a config preset (e.g. quick)")
+    p.add_argument("--trials", type=int, default=2, help="trials per test start point (paper: 10)")
+    p.add_argument("--threads", type=int)
+    p.add_argument("--json", type=Path)
+    args = p.parse_args()
+    rows = []
+    print(f"{'method':>6} {'seed':>4} {'trained on':>10} {'train s':>8} {'on wheeled':>10} {'on planar':>10}",
+          flush=True)
+    for method in args.methods:
+        for seed in args.seeds:
+            for trained in MODELS:
+                genome, wall, cfg = evolve(method, seed, trained, args.overrides, args.preset, args.threads)
+                row = {"method": method, "seed": seed, "trained_on": trained, "train_wall_s": wall}
+                for tested in MODELS:
+                    row[f"rate_on_{tested}"] = test_on(genome, cfg, tested, args.trials, args.threads)
+                rows.append(row)
+                print(f"{method:>6} {seed:>4} {trained:>10} {wall:>8.1f} {row['rate_on_wheeled']:>10.3f} "
+                      f"{row['rate_on_planar']:>10.3f}", flush=True)
+    summary = summarise(rows)
+    for method, cell in summary.items():
+        print(f"method {method}: largest gap between the two models' rates of one controller "
+              f"{cell['max_gap_points']:.1f} points")
+        for key, ci in cell.items():
+            if isinstance(ci, dict):
+                print(f"  {key:36s} mean {ci['mean']:.3f}  95 % [{ci['low']:.3f}, {ci['high']:.3f}]")
+        if "means_within_each_others_95_interval" in cell:
+            print(f"  each model's own mean within the other's 95 % interval: "
+                  f"{cell['means_within_each_others_95_interval']}")
+    if args.json:
+        args.json.write_text(json.dumps({"args": vars(args) | {"json": str(args.json)}, "rows": rows,
+                                         "summary": summary, "date": time.strftime("%Y-%m-%d")}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    run(main)
