@@ -11,9 +11,9 @@ cheapest setting that is stable under full-speed reversals every step and keeps 
 calibration within 2 %; 20 ms steps sink the wheels 4 mm into the soft floor contact
 and 2 substeps double the cost of every evaluation.
 The planar model (models/khepera-planar.xml, world.model: planar) has no wheels: its
-actuators are velocity servos of the base (forward and lateral m/s in the robot's frame,
-yaw rad/s). An action's wheel speeds, motor noise included, become base velocities by
-the differential drive's kinematics (motor_map), scaled so that a forward step covers
+actuators are velocity servos of the base at the two wheels' contact points (forward
+m/s in the robot's frame) and one sideways. An action's wheel speeds, motor noise
+included, become those ground speeds (motor_map), scaled so that a forward step covers
 FORWARD_MM_PER_STEP and a turn 2 * FORWARD_MM_PER_STEP / WHEEL_BASE_MM, as the wheels do.
 """
 
@@ -39,19 +39,18 @@ FORWARD, BACK, TURN_RIGHT, TURN_LEFT = 0, 1, 2, 3
 ACTION_NAMES = ("forward", "back", "turn right", "turn left")
 ACTION_WHEELS = ((1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0))
 
-# the planar base's velocities at the wheels' full speed: no wheel, no slip
+# the planar base's wheel ground speed at the wheels' full speed: no wheel, no slip
 PLANAR_SPEED_M_S = FORWARD_MM_PER_STEP / 1000.0 / CONTROL_PERIOD_S
-PLANAR_TURN_RAD_S = 2.0 * FORWARD_MM_PER_STEP / WHEEL_BASE_MM / CONTROL_PERIOD_S
 
 
 def motor_map(model: str) -> np.ndarray:
     """(nu, 2): the model's actuator controls from the wheel speeds (left, right) in rad/s.
 
-    wheeled: the wheels themselves. planar: forward = (left + right) / 2, lateral = 0 (a
-    wheel does not slip sideways), turn = (right - left) / 2, each scaled to the base's speeds.
+    wheeled: the wheels themselves. planar: each wheel's ground speed (m/s, the base's forward
+    velocity at the wheel's contact point; full speed covers FORWARD_MM_PER_STEP, and opposite
+    speeds turn 2 * FORWARD_MM_PER_STEP / WHEEL_BASE_MM per step), and 0 sideways.
     """
     if model == "wheeled":
         return np.eye(2)
-    v = PLANAR_SPEED_M_S / (2.0 * WHEEL_SPEED_RAD_S)
-    w = PLANAR_TURN_RAD_S / (2.0 * WHEEL_SPEED_RAD_S)
-    return np.array([[v, v], [0.0, 0.0], [-w, w]])
+    k = PLANAR_SPEED_M_S / WHEEL_SPEED_RAD_S
+    return np.array([[k, 0.0], [0.0, k], [0.0, 0.0]])

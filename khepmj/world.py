@@ -33,7 +33,7 @@ GRID_MM = 5.0
 ARENA_MEMORY = "256K"  # mjData arena: contacts and constraints of one small robot
 N_SENSORS = 8
 # what each model's actuators are, in the order both closed loops write ctrl
-MOTORS = {"wheeled": ("motor_left", "motor_right"), "planar": ("forward", "lateral", "turn")}
+MOTORS = {"wheeled": ("motor_left", "motor_right"), "planar": ("left", "right", "lateral")}
 # Exact speed-ups (the same trajectories bit for bit, tests/test_simulator.py): no BVH midphase
 # (a handful of primitive geoms) and no island discovery (one robot is one island).
 SPEED_FLAGS = int(mujoco.mjtDisableBit.mjDSBL_MIDPHASE) | int(mujoco.mjtDisableBit.mjDSBL_ISLAND)
@@ -77,7 +77,7 @@ class World:
         self.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_WARMSTART) | SPEED_FLAGS
         if model == "planar":  # it has no floor contact: nothing holds it against gravity, nor needs to
             self.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_GRAVITY)
-            # its servos are stable explicitly (kv dt / m = 0.75 < 2), and Euler is 7 % cheaper
+            # its servos are stable explicitly (kv dt / m below 1), and Euler is 7 % cheaper
             self.model.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER
         self._evaluator_model = None
         self._read_robot()

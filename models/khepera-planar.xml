@@ -6,10 +6,11 @@
   MuJoCo steps it about 2.5x cheaper than the wheeled model (docs/PERFORMANCE.md).
 
   Actuators (khepmj.motion.motor_map turns an action's wheel speeds into their controls):
-  forward and lateral velocity of the base along its own x and y axes (m/s; lateral is
-  always 0: a wheel does not slide sideways) and the yaw rate (rad/s), each force-limited
-  to what the wheels' traction gives (so it speeds up in about 4 steps, as the wheeled
-  model) with a gain low enough that the limited servo never overshoots (kv < m / dt).
+  the base's forward velocity at each wheel's contact point (m/s, the wheel's ground speed:
+  together they set the base's speed and yaw rate, as a differential drive) and its
+  sideways velocity (always 0: a wheel does not slide sideways), each force-limited to
+  what the wheeled model's motors and floor give, so that it speeds up, turns and coasts
+  as the wheeled robot does.
   Units: metres, kilograms, radians; body frame on the floor under the centre, x forward.
 -->
 <mujoco model="khepera">
@@ -38,13 +39,23 @@
            it slid along walls, and controllers evolved on it did not transfer (docs/MODEL.md) -->
       <geom name="chassis" type="sphere" size="0.0275" pos="0 0 0.017" mass="0" group="3"
             condim="3" friction="1 0.005 0.0001" priority="1" solimp="0.99 0.999 0.001" margin="0.001"/>
-      <!-- the disc carries the whole robot's 67 g: chassis 55 g, wheels 2 x 5 g, casters 2 x 1 g -->
+      <!-- the wheeled robot's 67 g; the yaw inertia of its disc, wheels and casters (2.8e-5)
+           plus what its spinning wheels and motors add to a turn, fitted to its response
+           (260 rad/s^2 from rest at full turn) -->
+      <inertial pos="0 0 0.015" mass="0.067" diaginertia="2.1e-5 1.6e-5 3.44e-5"/>
       <geom name="chassis_visual" type="cylinder" size="0.0275 0.013" pos="0 0 0.017"
-            contype="0" conaffinity="0" mass="0.067"/>
+            contype="0" conaffinity="0" mass="0"/>
+      <geom name="caster_front" type="sphere" size="0.003" pos="0.020 0 0.0035" contype="0" conaffinity="0"
+            mass="0" rgba="0.6 0.6 0.6 1"/>
+      <geom name="caster_back" type="sphere" size="0.003" pos="-0.020 0 0.0035" contype="0" conaffinity="0"
+            mass="0" rgba="0.6 0.6 0.6 1"/>
       <geom name="heading_mark" type="box" size="0.012 0.004 0.0005" pos="0.012 0 0.0305"
             contype="0" conaffinity="0" mass="0" rgba="1 1 1 1"/>
       <geom name="wheel_left_visual" class="wheel_visual" pos="0 0.025 0.0065" euler="90 0 0"/>
       <geom name="wheel_right_visual" class="wheel_visual" pos="0 -0.025 0.0065" euler="90 0 0"/>
+      <!-- where the wheels touch the floor: each wheel's servo pushes the base along x there -->
+      <site name="wheel_left" pos="0 0.025 0" size="0.001" group="4"/>
+      <site name="wheel_right" pos="0 -0.025 0" size="0.001" group="4"/>
       <site name="base" pos="0 0 0" size="0.001" group="4"/>
 
       <!-- the eight IR / ambient-light sensors, as in khepera.xml -->
@@ -60,13 +71,14 @@
   </worldbody>
 
   <actuator>
-    <!-- force limits: what the wheels' traction gives the wheeled model (two 0.003 N m motors
-         on 6.5 mm wheels: 0.92 N forward, 0.023 N m about the centre; sideways the wheels'
-         friction, 1 x 67 g x g = 0.66 N), so that it speeds up, turns and pushes against a
-         wall as the wheeled robot does -->
-    <velocity name="forward" site="base" gear="1 0 0 0 0 0" kv="5" forcerange="-0.92 0.92"/>
+    <!-- a wheel's ground speed (m/s) at its contact point, along the robot's x, force-limited
+         to what the wheeled model's motor and floor give it (fitted to its response: 5 m/s^2
+         from rest, 260 rad/s^2 turning, both saturated wheels pulling opposite ways in a turn);
+         kv below the mass a wheel moves over dt, so a limited servo never overshoots. The
+         lateral servo is the wheels' sideways grip (friction 1 x 67 g x g = 0.66 N) -->
+    <velocity name="left" site="wheel_left" gear="1 0 0 0 0 0" kv="2" forcerange="-0.18 0.18"/>
+    <velocity name="right" site="wheel_right" gear="1 0 0 0 0 0" kv="2" forcerange="-0.18 0.18"/>
     <velocity name="lateral" site="base" gear="0 1 0 0 0 0" kv="5" forcerange="-0.66 0.66"/>
-    <velocity name="turn" joint="yaw" kv="0.002" forcerange="-0.023 0.023"/>
   </actuator>
 
   <sensor>

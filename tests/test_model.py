@@ -96,7 +96,7 @@ def test_planar_model_has_the_same_chassis_and_sensors():
     m = mujoco.MjModel.from_xml_path(str(ROBOT_MODELS["planar"]))
     assert [m.joint(i).name for i in range(m.njnt)] == ["x", "y", "yaw"]
     assert list(m.jnt_type) == [mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_HINGE]
-    assert [m.actuator(i).name for i in range(m.nu)] == ["forward", "lateral", "turn"]
+    assert [m.actuator(i).name for i in range(m.nu)] == ["left", "right", "lateral"]
     assert m.body_subtreemass[0] == pytest.approx(wheeled.body_subtreemass[0])
     for i in range(8):
         np.testing.assert_array_equal(m.site(f"ir{i}").pos, wheeled.site(f"ir{i}").pos)
@@ -113,8 +113,8 @@ def test_planar_world_poses_and_motors(planar_paper_world):
     x, y, heading = w.poses(qpos)
     assert (x[0], y[0]) == pytest.approx((300.0, 200.0)) and heading[0] == pytest.approx(3.5 - 2 * np.pi)
     ctrl = w.motor_ctrl(np.array([[10.0, 10.0], [-10.0, 10.0]]))
-    assert ctrl.shape == (2, 3) and ctrl[0, 0] > 0 and ctrl[0, 2] == 0 and ctrl[1, 0] == 0 and ctrl[1, 2] > 0
-    assert (ctrl[:, 1] == 0).all(), "no sideways command"
+    assert ctrl.shape == (2, 3) and ctrl[0, 0] == ctrl[0, 1] > 0 and ctrl[1, 0] == -ctrl[1, 1] < 0
+    assert (ctrl[:, 2] == 0).all(), "no sideways command"
 
 
 def test_world_model_config_key(tmp_path):
