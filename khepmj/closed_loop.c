@@ -130,9 +130,40 @@ static int plane_in_reach(const Episodes* e, const double* p, const double* v, d
   return 0;
 }
 
+// Whether the ray from p (mm) along the unit vector v can meet an obstacle's footprint (an
+// upright prism, grown by 1 mm against rounding) within reach mm: the 2D slab and disc tests
+// of the ray's shadow on the floor, which is never longer than the ray.
+static int footprint_in_reach(const Episodes* e, const double* p, const double* v, double reach) {
+  for (int i = 0; i < e->nbox; i++) {
+    const double* b = e->boxes + 6 * i;
+    double dx = p[0] - b[0], dy = p[1] - b[1];
+    double lp[2] = {dx * b[4] + dy * b[5], -dx * b[5] + dy * b[4]};
+    double lv[2] = {v[0] * b[4] + v[1] * b[5], -v[0] * b[5] + v[1] * b[4]};
+    double half[2] = {b[2] + 1.0, b[3] + 1.0}, t0 = 0.0, t1 = reach;
+    for (int k = 0; k < 2 && t0 <= t1; k++) {
+      if (fabs(lv[k]) < 1e-12) {
+        if (fabs(lp[k]) > half[k]) t0 = t1 + 1.0;
+        continue;
+      }
+      double ta = (-half[k] - lp[k]) / lv[k], tb = (half[k] - lp[k]) / lv[k];
+      t0 = fmax(t0, fmin(ta, tb));
+      t1 = fmin(t1, fmax(ta, tb));
+    }
+    if (t0 <= t1) return 1;
+  }
+  for (int i = 0; i < e->ndisc; i++) {
+    const double* c = e->discs + 3 * i;
+    double fx = p[0] - c[0], fy = p[1] - c[1], vv = v[0] * v[0] + v[1] * v[1];
+    double t = vv > 1e-24 ? -(fx * v[0] + fy * v[1]) / vv : 0.0;
+    t = fmin(fmax(t, 0.0), reach);
+    if (hypot(fx + t * v[0], fy + t * v[1]) <= c[2] + 1.0) return 1;
+  }
+  return 0;
+}
+
 // The rangefinders' readings (m) of the state in d's kinematics, as mj_sensorPos computes them
 // (mj_ray from the site along its z axis, every geom group, static geoms, the site's body
-// excluded, capped at the cutoff), with the rays that cannot reach ray_reach_mm of any obstacle
+// excluded, capped at the cutoff), with the rays that cannot meet an obstacle within ray_reach_mm
 // left uncast: they read -1 ("nothing", as anything beyond the IR range reads).
 static void cast_ranges(const Episodes* e, const mjModel* m, mjData* d, double range_m[N_SENSORS]) {
   if (!e->cast_rays) {
@@ -153,7 +184,8 @@ static void cast_ranges(const Episodes* e, const mjModel* m, mjData* d, double r
     int cast = all == 1;
     if (all == -1) {
       double p[3] = {pos[0] * 1000.0, pos[1] * 1000.0, pos[2] * 1000.0};
-      cast = footprint_gap2(e, p[0], p[1], reach2) <= reach2 || plane_in_reach(e, p, vec, reach);
+      cast = (footprint_gap2(e, p[0], p[1], reach2) <= reach2 && footprint_in_reach(e, p, vec, reach))
+             || plane_in_reach(e, p, vec, reach);
     } else if (!cast) {
       double p[3] = {pos[0] * 1000.0, pos[1] * 1000.0, pos[2] * 1000.0};
       cast = plane_in_reach(e, p, vec, reach);

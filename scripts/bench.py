@@ -59,14 +59,17 @@ def world_before(arena, model):
     return world
 
 
-def closed_loop(sim, genomes, jobs):
-    """The evaluator, timed (its worker processes already started)."""
-    t = time.perf_counter()
+def closed_loop(sim, genomes, jobs, cpu=None):
+    """The evaluator, timed (its worker processes already started); cpu: a list that gets the rate per
+    CPU second of this process (what one core gives when others share the machine)."""
+    t, c = time.perf_counter(), time.process_time()
     out = sim.evaluate(genomes, jobs)
+    if cpu is not None:
+        cpu.append(out.steps.sum() / (time.process_time() - c))
     return out.steps.sum() / (time.perf_counter() - t)
 
 
-def open_loop(world, jobs, threads, controls):
+def open_loop(world, jobs, threads, controls, cpu=None):
     """mujoco.rollout of the same robots under the very wheel commands the closed loop chose,
     all steps in one call: the same physics with no Python between steps (MuJoCo's own limit)."""
     import mujoco
@@ -79,8 +82,10 @@ def open_loop(world, jobs, threads, controls):
     ctrl = np.repeat(np.stack(controls, axis=1), motion.SUBSTEPS, axis=1)
     with rollout.Rollout(nthread=threads if threads > 1 else 0) as r:
         datas = [mujoco.MjData(m) for _ in range(max(threads, 1))]
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         r.rollout([m] * len(jobs), datas, states, ctrl)
+        if cpu is not None:
+            cpu.append(len(jobs) * len(controls) / (time.process_time() - c))
         return len(jobs) * len(controls) / (time.perf_counter() - t)
 
 
@@ -133,25 +138,32 @@ def model_bench(args, model, threads, genomes_jobs=None):
         old = world_before(args.arena, model)
         sims["before"] = BatchSimulator(old, threads=threads, native_rays="mujoco", **kw)
         sims["before1"] = BatchSimulator(old, threads=1, native_rays="mujoco", **kw)
-    reps = {k: [] for k in [*sims, "open", "open1"]}
+    reps = {k: [] for k in [*sims, "open", "open1", "closed1_cpu", "before1_cpu", "open1_cpu"]}
     for _ in range(args.repeats):  # interleaved, so machine noise hits all alike
         for name, sim in sims.items():
-            reps[name].append(closed_loop(sim, genomes, jobs))
+            reps[name].append(closed_loop(sim, genomes, jobs, reps.get(f"{name}_cpu")))
             if name in ("closed", "closed1"):
                 key = "open" if name == "closed" else "open1"
-                reps[key].append(open_loop(world, jobs, threads if name == "closed" else 1, controls))
-    med = {k: statistics.median(v) for k, v in reps.items()}
+                reps[key].append(open_loop(world, jobs, threads if name == "closed" else 1, controls,
+                                           reps.get(f"{key}_cpu")))
+    med = {k: statistics.median(v) if v else float("nan") for k, v in reps.items()}
     res = {"closed_loop_control_steps_per_s": med["closed"], "open_loop_control_steps_per_s": med["open"],
            "ratio_to_open_loop": med["closed"] / med["open"],
            "closed_loop_1_thread_control_steps_per_s": med["closed1"],
            "open_loop_1_thread_control_steps_per_s": med["open1"],
            "ratio_to_open_loop_1_thread": med["closed1"] / med["open1"],
            "thread_scaling": med["closed"] / med["closed1"],
-           "open_loop_thread_scaling": med["open"] / med["open1"], "loop": sims["closed"].loop}
+           "open_loop_thread_scaling": med["open"] / med["open1"], "loop": sims["closed"].loop,
+           # per CPU second of this process: one core's rate, whatever else runs on the machine
+           "closed_loop_1_thread_cpu_control_steps_per_s": med["closed1_cpu"],
+           "open_loop_1_thread_cpu_control_steps_per_s": med["open1_cpu"],
+           "ratio_to_open_loop_1_thread_cpu": med["closed1_cpu"] / med["open1_cpu"]}
     if args.before:
         res.update({"before_closed_loop_control_steps_per_s": med["before"],
                     "before_closed_loop_1_thread_control_steps_per_s": med["before1"],
                     "speedup_1_thread_vs_before": med["closed1"] / med["before1"],
+                    "before_closed_loop_1_thread_cpu_control_steps_per_s": med["before1_cpu"],
+                    "speedup_1_thread_cpu_vs_before": med["closed1_cpu"] / med["before1_cpu"],
                     "speedup_vs_before": med["closed"] / med["before"]})
     return res, world, genomes, jobs
 
