@@ -32,6 +32,10 @@ START_CLEARANCE_MM = 35.0
 GRID_MM = 5.0
 ARENA_MEMORY = "256K"  # mjData arena: contacts and constraints of one small robot
 N_SENSORS = 8
+# the robot's geoms that only pictures need: the native loop's model goes without them
+VISUAL_ONLY = {"wheeled": ("heading_mark", "wheel_left_visual", "wheel_right_visual"),
+               "planar": ("chassis_visual", "heading_mark", "caster_front", "caster_back", "wheel_left_visual",
+                          "wheel_right_visual")}
 # what each model's actuators are, in the order both closed loops write ctrl
 MOTORS = {"wheeled": ("motor_left", "motor_right"), "planar": ("left", "right", "lateral")}
 # Exact speed-ups (the same trajectories bit for bit, tests/test_simulator.py): no BVH midphase
@@ -166,9 +170,21 @@ class World:
         """The model with MuJoCo's sensors off, for the native loop, which casts the rangefinders'
         rays itself only where they can see something (closed_loop.c, ray_obstacles)."""
         if self._evaluator_model is None:
-            self._evaluator_model = copy.copy(self.model)
+            self._evaluator_model = self._without_shows() or copy.copy(self.model)
             self._evaluator_model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
         return self._evaluator_model
+
+    def _without_shows(self) -> mujoco.MjModel | None:
+        """This model less the robot's massless visual geoms (the heading mark, wheel discs), which
+        only pictures need: None if that would change any body's mass or inertia, or a site or body."""
+        root = _compose(self.arena_path, self.robot_model, drop=VISUAL_ONLY[self.robot_model])
+        m = mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
+        m.opt.timestep, m.opt.integrator = self.model.opt.timestep, self.model.opt.integrator
+        m.opt.disableflags = self.model.opt.disableflags
+        same = all(np.array_equal(getattr(m, a), getattr(self.model, a)) for a in
+                   ("body_mass", "body_inertia", "body_ipos", "body_iquat", "site_pos", "site_quat", "site_bodyid",
+                    "body_parentid", "qpos0", "actuator_trnid", "sensor_adr"))
+        return m if same else None
 
     def ray_obstacles(self):
         """What a rangefinder ray could hit, for the native loop's test of whether to cast it.
@@ -309,12 +325,14 @@ class World:
         return (World, (str(self.arena_path), self.robot_model))
 
 
-def _compose(arena_path: Path, model: str = DEFAULT_MODEL) -> mjcf.RootElement:
+def _compose(arena_path: Path, model: str = DEFAULT_MODEL, drop=()) -> mjcf.RootElement:
     try:
         arena = mjcf.from_path(str(arena_path))
     except Exception as exc:  # lxml and dm_control raise several kinds
         raise KhepmjError(f"arena file {arena_path}: not valid MJCF: {_first_line(exc)}") from None
     robot = mjcf.from_path(str(ROBOT_MODELS[model]))
+    for name in drop:  # the robot's geoms named here (the native loop's model goes without them)
+        robot.find("geom", name).remove()
     # the floor touches only the wheels and casters (contact bit 2): the chassis never
     # reaches it, and skipping that pair every step is free speed
     for geom in arena.worldbody.find_all("geom"):

@@ -56,6 +56,10 @@ def variant(world, name: str) -> mujoco.MjModel:
             m.opt.solver = mujoco.mjtSolver.mjSOL_CG
         elif part == "tol":
             m.opt.tolerance = 1e-6
+        elif part == "nocaster":  # the casters collide with nothing
+            for g in range(m.ngeom):
+                if "caster" in m.geom(g).name:
+                    m.geom_contype[g], m.geom_conaffinity[g] = 0, 0
         elif part == "filter":  # wheels and casters touch only the floor (bit 2), the chassis only walls
             for g in range(m.ngeom):
                 n = m.geom(g).name
@@ -63,7 +67,7 @@ def variant(world, name: str) -> mujoco.MjModel:
                     m.geom_contype[g], m.geom_conaffinity[g] = 2, 2
         else:
             raise SystemExit(f"unknown variant part {part!r} (accepted: base, speed, {', '.join(FLAGS)}, dense, "
-                             "iter3, euler, elliptic, cg, tol, filter)")
+                             "iter3, euler, elliptic, cg, tol, filter, nocaster)")
     return m
 
 
@@ -89,12 +93,12 @@ def main() -> int:
     with rollout.Rollout(nthread=0) as r:
         for _ in range(args.repeats):
             for n, m in models.items():
-                t = time.perf_counter()
+                t = time.process_time()  # CPU time: others' load on the machine counts less
                 states, _ = r.rollout([m] * len(s0), [mujoco.MjData(m)], s0, ctrl)
-                times[n].append((time.perf_counter() - t) / ctrl.size * ctrl.shape[-1] * 1e6)
+                times[n].append((time.process_time() - t) / ctrl.size * ctrl.shape[-1] * 1e6)
                 finals[n] = states[:, -1]
     base = statistics.median(times["base"])
-    print(f"{args.model} model, {args.batch} robots x {args.steps} steps, 1 thread, median of {args.repeats}")
+    print(f"{args.model} model, {args.batch} robots x {args.steps} steps, 1 thread, CPU time, median of {args.repeats}")
     for n in models:
         med = statistics.median(times[n])
         dev = np.abs(finals[n][:, 1:3] - finals["base"][:, 1:3]).max() * 1000
