@@ -111,7 +111,7 @@ static double footprint_gap2(const Episodes* e, double x, double y, double limit
   }
   for (int i = 0; i < e->ndisc && best > limit2; i++) {
     const double* c = e->discs + 3 * i;
-    double r = hypot(x - c[0], y - c[1]) - c[2];
+    double dx = x - c[0], dy = y - c[1], r = sqrt(dx * dx + dy * dy) - c[2];
     r = r > 0.0 ? r : 0.0;
     best = fmin(best, r * r);
   }
@@ -156,7 +156,8 @@ static int footprint_in_reach(const Episodes* e, const double* p, const double* 
     double fx = p[0] - c[0], fy = p[1] - c[1], vv = v[0] * v[0] + v[1] * v[1];
     double t = vv > 1e-24 ? -(fx * v[0] + fy * v[1]) / vv : 0.0;
     t = fmin(fmax(t, 0.0), reach);
-    if (hypot(fx + t * v[0], fy + t * v[1]) <= c[2] + 1.0) return 1;
+    double qx = fx + t * v[0], qy = fy + t * v[1], grown = c[2] + 1.0;
+    if (qx * qx + qy * qy <= grown * grown) return 1;
   }
   return 0;
 }
@@ -253,7 +254,10 @@ static void control(const Episodes* e, const double* range_m, const double* w, u
   for (int k = 0; k < N_SENSORS; k++) light[k] = e->light_dark;
   int near = 0;
   for (int l = 0; l < e->nlamp; l++) {
-    near |= hypot(x - e->lamps_mm[2 * l], y - e->lamps_mm[2 * l + 1]) < e->light_range_mm + e->sensor_reach_mm;
+    // squared, with 1 mm to spare: beyond the reach every sensor reads the dark 500 anyway
+    double dx = x - e->lamps_mm[2 * l], dy = y - e->lamps_mm[2 * l + 1];
+    double reach = e->light_range_mm + e->sensor_reach_mm + 1.0;
+    near |= dx * dx + dy * dy < reach * reach;
   }
   if (near) {  // the heading is needed only for the light geometry
     double heading = heading_of(e, q);
@@ -315,8 +319,9 @@ static void episode(const mjModel* m, mjData* d, int sim, void* arg) {
   for (;; step++) {
     if (path) memcpy(path + (size_t)step * e->pose_nq, q, sizeof(double) * e->pose_nq);
     double x = q[0] * 1000.0, y = q[1] * 1000.0;
-    double dist = hypot(x - e->goal_mm[0], y - e->goal_mm[1]);
-    if (dist < e->goal_radius_mm || step >= e->max_steps) break;
+    // the goal test as numpy's (hypot), only where the squared distance leaves it in doubt
+    double gx = x - e->goal_mm[0], gy = y - e->goal_mm[1], doubt = e->goal_radius_mm + 1.0;
+    if (step >= e->max_steps || (gx * gx + gy * gy < doubt * doubt && hypot(gx, gy) < e->goal_radius_mm)) break;
     control(e, range_m, w, e->key[sim], step, x, y, q, d->ctrl);
     // mj_step leaves the kinematics (and MuJoCo's sensors) of the state it started from: the
     // rays are cast there, as the lockstep loop reads the rangefinders
