@@ -122,7 +122,7 @@ def build(rebuild: bool = False) -> Path:
 def _open(path: Path):
     lib = ctypes.CDLL(str(path))
     lib.khepmj_episodes.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int,
-                                    ctypes.POINTER(Episodes), ctypes.c_char_p, ctypes.c_int]
+                                    ctypes.POINTER(Episodes), ctypes.c_int, ctypes.c_char_p, ctypes.c_int]
     lib.khepmj_episodes.restype = ctypes.c_int
     return lib
 
@@ -220,7 +220,10 @@ def run_episodes(lib, world, genomes: np.ndarray, genome: np.ndarray, keys: np.n
     e.steps, e.final_xy_m = _ptr(steps, ctypes.c_int64), _ptr(final, ctypes.c_double)
     e.path = _ptr(path, ctypes.c_double) if trajectory else None
     error = ctypes.create_string_buffer(1000)
-    failed = lib.khepmj_episodes(m._address, n, int(threads), ctypes.byref(e), error, len(error))
+    # MuJoCo's profiling timers cost 0.6-0.7 us a step on the system clock: quiet them while the
+    # episodes run, unless the user set a clock (mujoco.set_mjcb_time) to time them
+    quiet_clock = int(mujoco.get_mjcb_time() is None)
+    failed = lib.khepmj_episodes(m._address, n, int(threads), ctypes.byref(e), quiet_clock, error, len(error))
     message = error.value.decode(errors="replace")
     if failed < 0:
         raise RuntimeError(f"the closed loop could not make a batch of {n} simulations: {message}")
