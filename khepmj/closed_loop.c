@@ -337,7 +337,7 @@ static void episode(const mjModel* m, mjData* d, int sim, void* arg) {
 // mjcb_time is set: 0.6-0.7 us of a 3-7 us step. No one reads them here, so while the
 // episodes run the clock is this one (the physics does not depend on it); khepmj.native asks
 // for it (quiet_clock) only when no one has set a clock of their own.
-static mjtNum no_time(void) { return 0; }
+mjtNum khepmj_no_time(void) { return 0; }
 
 // Run n episodes on a batch of nthread threads; returns the number of simulations that
 // failed (0 on success), or -1 when the batch could not be made (message in error).
@@ -349,9 +349,9 @@ int khepmj_episodes(const mjModel* m, int n, int nthread, Episodes* e, int quiet
   mjBatch* b = mjb_makeBatch(m, n, &config, error, error_sz);
   if (!b) return -1;
   mjfTime clock = mjcb_time;
-  if (quiet_clock) mjcb_time = no_time;
+  if (quiet_clock) mjcb_time = khepmj_no_time;
   int failed = mjb_apply(b, NULL, 0, episode, e, 0);
-  if (quiet_clock && mjcb_time == no_time) mjcb_time = clock;
+  if (quiet_clock && mjcb_time == khepmj_no_time) mjcb_time = clock;
   if (failed) {
     const int* status = mjb_status(b);
     for (int i = 0; i < n; i++) {

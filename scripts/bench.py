@@ -89,6 +89,31 @@ def open_loop(world, jobs, threads, controls, cpu=None):
         return len(jobs) * len(controls) / (time.perf_counter() - t)
 
 
+def physics_only(world, jobs, controls, cpu):
+    """The open loop of the native loop's own model (MuJoCo's sensors off, its profiling timers
+    quiet, no visual geoms), one thread: the physics alone, what the closed loop adds to it aside."""
+    import mujoco
+
+    from khepmj import native
+
+    lib = native.load()
+    if lib is None:
+        return float("nan")
+    m = world.evaluator_model
+    mujoco.set_mjcb_time(lib.khepmj_no_time)
+    try:
+        from mujoco import rollout
+
+        states = world.initial_states(jobs.x_mm, jobs.y_mm, jobs.heading)
+        with rollout.Rollout(nthread=0) as r:
+            c = time.process_time()
+            r.rollout([m] * len(jobs), [mujoco.MjData(m)], states, np.stack(controls, axis=1))
+            cpu.append(len(jobs) * len(controls) / (time.process_time() - c))
+    finally:
+        mujoco.set_mjcb_time(None)
+    return cpu[-1]
+
+
 def naive(world, genomes, jobs, steps):
     """One robot at a time: read sensors, MLP, mj_step, in a Python loop (what one writes first)."""
     import mujoco
@@ -138,7 +163,7 @@ def model_bench(args, model, threads, genomes_jobs=None):
         old = world_before(args.arena, model)
         sims["before"] = BatchSimulator(old, threads=threads, native_rays="mujoco", **kw)
         sims["before1"] = BatchSimulator(old, threads=1, native_rays="mujoco", **kw)
-    reps = {k: [] for k in [*sims, "open", "open1", "closed1_cpu", "before1_cpu", "open1_cpu"]}
+    reps = {k: [] for k in [*sims, "open", "open1", "closed1_cpu", "before1_cpu", "open1_cpu", "physics1_cpu"]}
     for _ in range(args.repeats):  # interleaved, so machine noise hits all alike
         for name, sim in sims.items():
             reps[name].append(closed_loop(sim, genomes, jobs, reps.get(f"{name}_cpu")))
@@ -146,6 +171,7 @@ def model_bench(args, model, threads, genomes_jobs=None):
                 key = "open" if name == "closed" else "open1"
                 reps[key].append(open_loop(world, jobs, threads if name == "closed" else 1, controls,
                                            reps.get(f"{key}_cpu")))
+        physics_only(world, jobs, controls, reps["physics1_cpu"])
     med = {k: statistics.median(v) if v else float("nan") for k, v in reps.items()}
     res = {"closed_loop_control_steps_per_s": med["closed"], "open_loop_control_steps_per_s": med["open"],
            "ratio_to_open_loop": med["closed"] / med["open"],
@@ -157,7 +183,10 @@ def model_bench(args, model, threads, genomes_jobs=None):
            # per CPU second of this process: one core's rate, whatever else runs on the machine
            "closed_loop_1_thread_cpu_control_steps_per_s": med["closed1_cpu"],
            "open_loop_1_thread_cpu_control_steps_per_s": med["open1_cpu"],
-           "ratio_to_open_loop_1_thread_cpu": med["closed1_cpu"] / med["open1_cpu"]}
+           "ratio_to_open_loop_1_thread_cpu": med["closed1_cpu"] / med["open1_cpu"],
+           # the physics alone: sensors off, timers quiet (the closed loop's own model)
+           "physics_only_1_thread_cpu_control_steps_per_s": med["physics1_cpu"],
+           "ratio_to_physics_only_1_thread_cpu": med["closed1_cpu"] / med["physics1_cpu"]}
     if args.before:
         res.update({"before_closed_loop_control_steps_per_s": med["before"],
                     "before_closed_loop_1_thread_control_steps_per_s": med["before1"],

@@ -5,7 +5,9 @@ MuJoCo's open loop (one `mujoco.rollout` call on one thread) of the evaluator's 
 under the very controls the closed loop chose (scripts/bench.py's record_controls), once
 per variant, interleaved over repeats; a variant is exact when every final state equals
 the reference's bit for bit. The reference is the model as it was before issue 11
-(midphase and island discovery on); `speed` is World's exact set (SPEED_FLAGS).
+(midphase and island discovery on); `speed` is World's exact set (SPEED_FLAGS); `quiet`
+MuJoCo's profiling timers on a clock that reads nothing; `novisual` the model without the
+robot's massless visual geoms (with `nosensor`, what the native loop runs).
 
     python scripts/bench_physics.py                       # the wheeled model, every variant
     python scripts/bench_physics.py --model planar base speed speed+nosensor speed+nocontact
@@ -27,14 +29,19 @@ D = mujoco.mjtDisableBit
 FLAGS = {"nosensor": D.mjDSBL_SENSOR, "nomidphase": D.mjDSBL_MIDPHASE, "noisland": D.mjDSBL_ISLAND,
          "nospring": D.mjDSBL_SPRING, "nodamper": D.mjDSBL_DAMPER, "noclamp": D.mjDSBL_CLAMPCTRL,
          "nocontact": D.mjDSBL_CONTACT, "noeq": D.mjDSBL_EQUALITY}
-VARIANTS = ["base", "speed", "nosensor", "nomidphase", "noisland", "dense", "iter3", "euler", "filter",
-            "elliptic", "cg", "tol", "nospring+nodamper", "noclamp", "speed+nosensor", "speed+nosensor+dense"]
+VARIANTS = ["base", "speed", "nosensor", "nomidphase", "noisland", "quiet", "novisual", "dense", "iter3", "euler",
+            "filter", "nocaster", "elliptic", "cg", "tol", "nospring+nodamper", "noclamp", "speed+nosensor",
+            "speed+nosensor+quiet", "speed+nosensor+quiet+novisual",
+            "speed+nosensor+quiet+novisual+euler+filter+nocaster"]
 
 
 def variant(world, name: str) -> mujoco.MjModel:
-    from khepmj.world import SPEED_FLAGS
+    from khepmj.world import SPEED_FLAGS, VISUAL_ONLY, _compose
 
-    m = mujoco.MjModel.from_xml_string(world.mjcf_root.to_xml_string(), world.mjcf_root.get_assets())
+    root = world.mjcf_root
+    if "novisual" in name.split("+"):
+        root = _compose(world.arena_path, world.robot_model, drop=VISUAL_ONLY[world.robot_model])
+    m = mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
     m.opt.timestep, m.opt.integrator = world.model.opt.timestep, world.model.opt.integrator
     m.opt.disableflags = world.model.opt.disableflags & ~SPEED_FLAGS
     for part in name.split("+"):
@@ -56,6 +63,10 @@ def variant(world, name: str) -> mujoco.MjModel:
             m.opt.solver = mujoco.mjtSolver.mjSOL_CG
         elif part == "tol":
             m.opt.tolerance = 1e-6
+        elif part == "quiet":  # MuJoCo's profiling timers on a clock that reads nothing (set per rollout)
+            pass
+        elif part == "novisual":  # without the robot's massless visual geoms (World.evaluator_model's way)
+            pass
         elif part == "nocaster":  # the casters collide with nothing
             for g in range(m.ngeom):
                 if "caster" in m.geom(g).name:
@@ -67,7 +78,7 @@ def variant(world, name: str) -> mujoco.MjModel:
                     m.geom_contype[g], m.geom_conaffinity[g] = 2, 2
         else:
             raise SystemExit(f"unknown variant part {part!r} (accepted: base, speed, {', '.join(FLAGS)}, dense, "
-                             "iter3, euler, elliptic, cg, tol, filter, nocaster)")
+                             "iter3, euler, elliptic, cg, tol, filter, nocaster, quiet, novisual)")
     return m
 
 
@@ -90,13 +101,21 @@ def main() -> int:
     s0 = world.initial_states(jobs.x_mm, jobs.y_mm, jobs.heading)
     models = {n: variant(world, n) for n in dict.fromkeys(["base", *args.variants])}
     times, finals = {n: [] for n in models}, {}
+    from khepmj import native
+
+    lib = native.load()
     with rollout.Rollout(nthread=0) as r:
         for _ in range(args.repeats):
             for n, m in models.items():
+                quiet = "quiet" in n.split("+")
+                if quiet and lib is None:
+                    raise SystemExit("the 'quiet' variant needs the native library (a C compiler)")
+                mujoco.set_mjcb_time(lib.khepmj_no_time if quiet else None)
                 t = time.process_time()  # CPU time: others' load on the machine counts less
                 states, _ = r.rollout([m] * len(s0), [mujoco.MjData(m)], s0, ctrl)
                 times[n].append((time.process_time() - t) / ctrl.size * ctrl.shape[-1] * 1e6)
                 finals[n] = states[:, -1]
+                mujoco.set_mjcb_time(None)
     base = statistics.median(times["base"])
     print(f"{args.model} model, {args.batch} robots x {args.steps} steps, 1 thread, CPU time, median of {args.repeats}")
     for n in models:
