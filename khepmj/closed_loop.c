@@ -97,6 +97,9 @@ static double remainder_py(double a, double b) {
 static double sigmoid(double z) { return 1.0 / (1.0 + exp(-z)); }
 
 // wheel speed targets (left, right) for one control step from this state's readings
+static double lower(double a, double b) { return a < b ? a : b; }
+static double upper(double a, double b) { return a > b ? a : b; }
+
 // Squared distance (mm^2) from a point to the nearest obstacle footprint, but no farther than
 // the first one found under limit2 (enough to know a ray must be cast).
 static double footprint_gap2(const Episodes* e, double x, double y, double limit2) {
@@ -107,13 +110,13 @@ static double footprint_gap2(const Episodes* e, double x, double y, double limit
     double lx = fabs(dx * b[4] + dy * b[5]) - b[2], ly = fabs(-dx * b[5] + dy * b[4]) - b[3];
     lx = lx > 0.0 ? lx : 0.0;
     ly = ly > 0.0 ? ly : 0.0;
-    best = fmin(best, lx * lx + ly * ly);
+    best = lower(best, lx * lx + ly * ly);
   }
   for (int i = 0; i < e->ndisc && best > limit2; i++) {
     const double* c = e->discs + 3 * i;
     double dx = x - c[0], dy = y - c[1], r = sqrt(dx * dx + dy * dy) - c[2];
     r = r > 0.0 ? r : 0.0;
-    best = fmin(best, r * r);
+    best = lower(best, r * r);
   }
   return best;
 }
@@ -146,8 +149,8 @@ static int footprint_in_reach(const Episodes* e, const double* p, const double* 
         continue;
       }
       double ta = (-half[k] - lp[k]) / lv[k], tb = (half[k] - lp[k]) / lv[k];
-      t0 = fmax(t0, fmin(ta, tb));
-      t1 = fmin(t1, fmax(ta, tb));
+      t0 = upper(t0, lower(ta, tb));
+      t1 = lower(t1, upper(ta, tb));
     }
     if (t0 <= t1) return 1;
   }
@@ -155,7 +158,7 @@ static int footprint_in_reach(const Episodes* e, const double* p, const double* 
     const double* c = e->discs + 3 * i;
     double fx = p[0] - c[0], fy = p[1] - c[1], vv = v[0] * v[0] + v[1] * v[1];
     double t = vv > 1e-24 ? -(fx * v[0] + fy * v[1]) / vv : 0.0;
-    t = fmin(fmax(t, 0.0), reach);
+    t = lower(upper(t, 0.0), reach);
     double qx = fx + t * v[0], qy = fy + t * v[1], grown = c[2] + 1.0;
     if (qx * qx + qy * qy <= grown * grown) return 1;
   }
@@ -166,7 +169,15 @@ static int footprint_in_reach(const Episodes* e, const double* p, const double* 
 // (mj_ray from the site along its z axis, every geom group, static geoms, the site's body
 // excluded, capped at the cutoff), with the rays that cannot meet an obstacle within ray_reach_mm
 // left uncast: they read -1 ("nothing", as anything beyond the IR range reads).
-static void cast_ranges(const Episodes* e, const mjModel* m, mjData* d, double range_m[N_SENSORS]) {
+// Where the robot's centre was when its clearance to every footprint was last computed, and
+// that clearance (mm): it has not shrunk by more than the distance moved since.
+typedef struct {
+  double x, y, gap;
+  int valid;
+} Clearance;
+
+static void cast_ranges(const Episodes* e, const mjModel* m, mjData* d, Clearance* clear,
+                        double range_m[N_SENSORS]) {
   if (!e->cast_rays) {
     for (int k = 0; k < N_SENSORS; k++) range_m[k] = d->sensordata[e->range_adr[k]];
     return;
@@ -175,8 +186,14 @@ static void cast_ranges(const Episodes* e, const mjModel* m, mjData* d, double r
   int all = e->cast_rays == 2;
   if (!all) {  // the whole robot far from every obstacle: most steps end here
     const double* c = d->xpos + 3 * e->site_body;
-    double around = reach + e->sensor_offset_mm;
-    all = footprint_gap2(e, c[0] * 1000.0, c[1] * 1000.0, around * around) <= around * around ? -1 : 0;
+    double x = c[0] * 1000.0, y = c[1] * 1000.0, around = reach + e->sensor_offset_mm;
+    double moved = clear->valid ? sqrt((x - clear->x) * (x - clear->x) + (y - clear->y) * (y - clear->y)) : 0.0;
+    if (!clear->valid || clear->gap - moved <= around) {
+      clear->x = x, clear->y = y, clear->valid = 1;
+      clear->gap = sqrt(footprint_gap2(e, x, y, -1.0));
+      moved = 0.0;
+    }
+    all = clear->gap - moved <= around ? -1 : 0;
   }
   for (int k = 0; k < N_SENSORS; k++) {
     const mjtNum* pos = d->site_xpos + 3 * e->site_id[k];
@@ -314,7 +331,8 @@ static void episode(const mjModel* m, mjData* d, int sim, void* arg) {
   mju_zero(d->qvel, m->nv);
   mj_forward(m, d);
   double range_m[N_SENSORS];
-  cast_ranges(e, m, d, range_m);  // the sensors at the start
+  Clearance clear = {0.0, 0.0, 0.0, 0};
+  cast_ranges(e, m, d, &clear, range_m);  // the sensors at the start
   int step = 0;
   for (;; step++) {
     if (path) memcpy(path + (size_t)step * e->pose_nq, q, sizeof(double) * e->pose_nq);
@@ -326,7 +344,7 @@ static void episode(const mjModel* m, mjData* d, int sim, void* arg) {
     // mj_step leaves the kinematics (and MuJoCo's sensors) of the state it started from: the
     // rays are cast there, as the lockstep loop reads the rangefinders
     for (int k = 0; k < e->substeps; k++) mj_step(m, d);
-    cast_ranges(e, m, d, range_m);
+    cast_ranges(e, m, d, &clear, range_m);
   }
   e->steps[sim] = step;
   e->final_xy_m[2 * sim] = q[0];
