@@ -154,7 +154,8 @@ def _ptr(a: np.ndarray, ctype):
 # world's evaluator_model) and the loop casts each ray itself only when its site lies within the
 # IR range (plus a margin) of an obstacle's footprint: a farther ray reads "nothing" whatever it
 # would hit. "all": cast every ray (the same readings; tests/test_simulator.py compares). "mujoco":
-# MuJoCo's own rangefinders in mj_step (the numpy loop's way; the timing before issue 11).
+# MuJoCo's own rangefinders in mj_step and its profiling timers on the system clock, untouched
+# (the numpy loop's way, and the whole native loop's before issue 11).
 RAY_MODES = ("mujoco", "skip", "all")
 RAY_MARGIN_MM = 1.0  # a ray's reach beyond the IR range, against rounding
 
@@ -222,7 +223,7 @@ def run_episodes(lib, world, genomes: np.ndarray, genome: np.ndarray, keys: np.n
     error = ctypes.create_string_buffer(1000)
     # MuJoCo's profiling timers cost 0.6-0.7 us a step on the system clock: quiet them while the
     # episodes run, unless the user set a clock (mujoco.set_mjcb_time) to time them
-    quiet_clock = int(mujoco.get_mjcb_time() is None)
+    quiet_clock = int(mujoco.get_mjcb_time() is None and rays != "mujoco")
     failed = lib.khepmj_episodes(m._address, n, int(threads), ctypes.byref(e), quiet_clock, error, len(error))
     message = error.value.decode(errors="replace")
     if failed < 0:
