@@ -100,25 +100,47 @@ static double sigmoid(double z) { return 1.0 / (1.0 + exp(-z)); }
 static double lower(double a, double b) { return a < b ? a : b; }
 static double upper(double a, double b) { return a > b ? a : b; }
 
-// Squared distance (mm^2) from a point to the nearest obstacle footprint, but no farther than
-// the first one found under limit2 (enough to know a ray must be cast).
-static double footprint_gap2(const Episodes* e, double x, double y, double limit2) {
-  double best = INFINITY;
-  for (int i = 0; i < e->nbox && best > limit2; i++) {
-    const double* b = e->boxes + 6 * i;
-    double dx = x - b[0], dy = y - b[1];
-    double lx = fabs(dx * b[4] + dy * b[5]) - b[2], ly = fabs(-dx * b[5] + dy * b[4]) - b[3];
-    lx = lx > 0.0 ? lx : 0.0;
-    ly = ly > 0.0 ? ly : 0.0;
-    best = lower(best, lx * lx + ly * ly);
+// Squared distance (mm^2) from a point to a box footprint (centre x, y, half sizes, cos, sin of yaw).
+static double box_gap2(const double* b, double x, double y) {
+  double dx = x - b[0], dy = y - b[1];
+  double lx = fabs(dx * b[4] + dy * b[5]) - b[2], ly = fabs(-dx * b[5] + dy * b[4]) - b[3];
+  lx = upper(lx, 0.0);
+  ly = upper(ly, 0.0);
+  return lx * lx + ly * ly;
+}
+
+// Squared distance (mm^2) from a point to a disc footprint (centre x, y, radius).
+static double disc_gap2(const double* c, double x, double y) {
+  double dx = x - c[0], dy = y - c[1], r = upper(sqrt(dx * dx + dy * dy) - c[2], 0.0);
+  return r * r;
+}
+
+// Whether the ray from p (mm) along the unit vector v meets a box or disc footprint (an upright
+// prism, grown by 1 mm against rounding) within reach mm: the 2D slab and disc tests of the
+// ray's shadow on the floor, which is never longer than the ray.
+static int box_in_reach(const double* b, const double* p, const double* v, double reach) {
+  double dx = p[0] - b[0], dy = p[1] - b[1];
+  double lp[2] = {dx * b[4] + dy * b[5], -dx * b[5] + dy * b[4]};
+  double lv[2] = {v[0] * b[4] + v[1] * b[5], -v[0] * b[5] + v[1] * b[4]};
+  double half[2] = {b[2] + 1.0, b[3] + 1.0}, t0 = 0.0, t1 = reach;
+  for (int k = 0; k < 2 && t0 <= t1; k++) {
+    if (fabs(lv[k]) < 1e-12) {
+      if (fabs(lp[k]) > half[k]) return 0;
+      continue;
+    }
+    double ta = (-half[k] - lp[k]) / lv[k], tb = (half[k] - lp[k]) / lv[k];
+    t0 = upper(t0, lower(ta, tb));
+    t1 = lower(t1, upper(ta, tb));
   }
-  for (int i = 0; i < e->ndisc && best > limit2; i++) {
-    const double* c = e->discs + 3 * i;
-    double dx = x - c[0], dy = y - c[1], r = sqrt(dx * dx + dy * dy) - c[2];
-    r = r > 0.0 ? r : 0.0;
-    best = lower(best, r * r);
-  }
-  return best;
+  return t0 <= t1;
+}
+
+static int disc_in_reach(const double* c, const double* p, const double* v, double reach) {
+  double fx = p[0] - c[0], fy = p[1] - c[1], vv = v[0] * v[0] + v[1] * v[1];
+  double t = vv > 1e-24 ? -(fx * v[0] + fy * v[1]) / vv : 0.0;
+  t = lower(upper(t, 0.0), reach);
+  double qx = fx + t * v[0], qy = fy + t * v[1], grown = c[2] + 1.0;
+  return qx * qx + qy * qy <= grown * grown;
 }
 
 // Whether a ray from p (mm) along the unit vector v meets a plane within reach (mm).
@@ -133,34 +155,52 @@ static int plane_in_reach(const Episodes* e, const double* p, const double* v, d
   return 0;
 }
 
-// Whether the ray from p (mm) along the unit vector v can meet an obstacle's footprint (an
-// upright prism, grown by 1 mm against rounding) within reach mm: the 2D slab and disc tests
-// of the ray's shadow on the floor, which is never longer than the ray.
-static int footprint_in_reach(const Episodes* e, const double* p, const double* v, double reach) {
+#define MAX_NEAR 16
+#define NEAR_SLACK_MM 20.0
+
+// The footprints near the robot's centre as it was at (x, y): the clearance to all of them,
+// and those within reach + sensor offset + NEAR_SLACK_MM. The clearance shrinks at most by the
+// distance moved since, and a footprint left out cannot come within reach of a sensor until
+// the robot has moved NEAR_SLACK_MM.
+typedef struct {
+  double x, y, gap;
+  int valid, everything;  // everything: too many near footprints to list: test them all
+  int nbox, ndisc, box[MAX_NEAR], disc[MAX_NEAR];
+} Clearance;
+
+static void find_near(const Episodes* e, double x, double y, double around, Clearance* c) {
+  double best = INFINITY, keep = (around + NEAR_SLACK_MM) * (around + NEAR_SLACK_MM);
+  c->x = x, c->y = y, c->valid = 1, c->everything = 0, c->nbox = c->ndisc = 0;
   for (int i = 0; i < e->nbox; i++) {
-    const double* b = e->boxes + 6 * i;
-    double dx = p[0] - b[0], dy = p[1] - b[1];
-    double lp[2] = {dx * b[4] + dy * b[5], -dx * b[5] + dy * b[4]};
-    double lv[2] = {v[0] * b[4] + v[1] * b[5], -v[0] * b[5] + v[1] * b[4]};
-    double half[2] = {b[2] + 1.0, b[3] + 1.0}, t0 = 0.0, t1 = reach;
-    for (int k = 0; k < 2 && t0 <= t1; k++) {
-      if (fabs(lv[k]) < 1e-12) {
-        if (fabs(lp[k]) > half[k]) t0 = t1 + 1.0;
-        continue;
-      }
-      double ta = (-half[k] - lp[k]) / lv[k], tb = (half[k] - lp[k]) / lv[k];
-      t0 = upper(t0, lower(ta, tb));
-      t1 = lower(t1, upper(ta, tb));
+    double g2 = box_gap2(e->boxes + 6 * i, x, y);
+    best = lower(best, g2);
+    if (g2 <= keep) {
+      if (c->nbox == MAX_NEAR) c->everything = 1;
+      else c->box[c->nbox++] = i;
     }
-    if (t0 <= t1) return 1;
   }
   for (int i = 0; i < e->ndisc; i++) {
-    const double* c = e->discs + 3 * i;
-    double fx = p[0] - c[0], fy = p[1] - c[1], vv = v[0] * v[0] + v[1] * v[1];
-    double t = vv > 1e-24 ? -(fx * v[0] + fy * v[1]) / vv : 0.0;
-    t = lower(upper(t, 0.0), reach);
-    double qx = fx + t * v[0], qy = fy + t * v[1], grown = c[2] + 1.0;
-    if (qx * qx + qy * qy <= grown * grown) return 1;
+    double g2 = disc_gap2(e->discs + 3 * i, x, y);
+    best = lower(best, g2);
+    if (g2 <= keep) {
+      if (c->ndisc == MAX_NEAR) c->everything = 1;
+      else c->disc[c->ndisc++] = i;
+    }
+  }
+  c->gap = sqrt(best);
+}
+
+// Whether the ray from site p along v can meet a footprint near the robot within reach.
+static int near_in_reach(const Episodes* e, const Clearance* c, const double* p, const double* v, double reach) {
+  double reach2 = reach * reach;
+  int nb = c->everything ? e->nbox : c->nbox, nd = c->everything ? e->ndisc : c->ndisc;
+  for (int j = 0; j < nb; j++) {
+    const double* b = e->boxes + 6 * (c->everything ? j : c->box[j]);
+    if (box_gap2(b, p[0], p[1]) <= reach2 && box_in_reach(b, p, v, reach)) return 1;
+  }
+  for (int j = 0; j < nd; j++) {
+    const double* d = e->discs + 3 * (c->everything ? j : c->disc[j]);
+    if (disc_gap2(d, p[0], p[1]) <= reach2 && disc_in_reach(d, p, v, reach)) return 1;
   }
   return 0;
 }
@@ -169,44 +209,32 @@ static int footprint_in_reach(const Episodes* e, const double* p, const double* 
 // (mj_ray from the site along its z axis, every geom group, static geoms, the site's body
 // excluded, capped at the cutoff), with the rays that cannot meet an obstacle within ray_reach_mm
 // left uncast: they read -1 ("nothing", as anything beyond the IR range reads).
-// Where the robot's centre was when its clearance to every footprint was last computed, and
-// that clearance (mm): it has not shrunk by more than the distance moved since.
-typedef struct {
-  double x, y, gap;
-  int valid;
-} Clearance;
-
 static void cast_ranges(const Episodes* e, const mjModel* m, mjData* d, Clearance* clear,
                         double range_m[N_SENSORS]) {
   if (!e->cast_rays) {
     for (int k = 0; k < N_SENSORS; k++) range_m[k] = d->sensordata[e->range_adr[k]];
     return;
   }
-  double reach = e->ray_reach_mm, reach2 = reach * reach;
-  int all = e->cast_rays == 2;
-  if (!all) {  // the whole robot far from every obstacle: most steps end here
+  double reach = e->ray_reach_mm;
+  int near = 1;
+  if (e->cast_rays == 1) {  // the whole robot far from every obstacle: most steps end here
     const double* c = d->xpos + 3 * e->site_body;
     double x = c[0] * 1000.0, y = c[1] * 1000.0, around = reach + e->sensor_offset_mm;
     double moved = clear->valid ? sqrt((x - clear->x) * (x - clear->x) + (y - clear->y) * (y - clear->y)) : 0.0;
-    if (!clear->valid || clear->gap - moved <= around) {
-      clear->x = x, clear->y = y, clear->valid = 1;
-      clear->gap = sqrt(footprint_gap2(e, x, y, -1.0));
+    if (!clear->valid || moved > NEAR_SLACK_MM) {
+      find_near(e, x, y, around, clear);
       moved = 0.0;
     }
-    all = clear->gap - moved <= around ? -1 : 0;
+    near = clear->gap - moved <= around;
   }
   for (int k = 0; k < N_SENSORS; k++) {
     const mjtNum* pos = d->site_xpos + 3 * e->site_id[k];
     const mjtNum* mat = d->site_xmat + 9 * e->site_id[k];
     mjtNum vec[3] = {mat[2], mat[5], mat[8]};
-    int cast = all == 1;
-    if (all == -1) {
+    int cast = e->cast_rays == 2;
+    if (!cast) {
       double p[3] = {pos[0] * 1000.0, pos[1] * 1000.0, pos[2] * 1000.0};
-      cast = (footprint_gap2(e, p[0], p[1], reach2) <= reach2 && footprint_in_reach(e, p, vec, reach))
-             || plane_in_reach(e, p, vec, reach);
-    } else if (!cast) {
-      double p[3] = {pos[0] * 1000.0, pos[1] * 1000.0, pos[2] * 1000.0};
-      cast = plane_in_reach(e, p, vec, reach);
+      cast = (near && near_in_reach(e, clear, p, vec, reach)) || plane_in_reach(e, p, vec, reach);
     }
     if (!cast) {
       range_m[k] = -1.0;
@@ -314,7 +342,10 @@ static void control(const Episodes* e, const double* range_m, const double* w, u
     z_out[0] += h * w_out[j * 2];
     z_out[1] += h * w_out[j * 2 + 1];
   }
-  int high[2] = {sigmoid(z_out[0]) > 0.5, sigmoid(z_out[1]) > 0.5};
+  // an output is high when its sigmoid exceeds 0.5: when z > 0, except within rounding of 0,
+  // where the sigmoid itself decides (as numpy's loop does)
+  int high[2];
+  for (int o = 0; o < 2; o++) high[o] = fabs(z_out[o]) > 1e-9 ? z_out[o] > 0.0 : sigmoid(z_out[o]) > 0.5;
   // the paper's actions (khepmj.motion): both high forward, both low back, first high turn right,
   // second high turn left
   static const int action_of[4] = {1, 3, 2, 0};  // indexed by 2 * first + second
@@ -331,7 +362,8 @@ static void episode(const mjModel* m, mjData* d, int sim, void* arg) {
   mju_zero(d->qvel, m->nv);
   mj_forward(m, d);
   double range_m[N_SENSORS];
-  Clearance clear = {0.0, 0.0, 0.0, 0};
+  Clearance clear;
+  clear.valid = 0;
   cast_ranges(e, m, d, &clear, range_m);  // the sensors at the start
   int step = 0;
   for (;; step++) {
