@@ -40,6 +40,8 @@ Random = int | np.random.RandomState | np.random.Generator | None
 class KheperaEnv(dm_env.Environment):
     """One Khepera in `arena` (a path, a name in arena/, or a World), as a dm_env.Environment.
 
+    model: the robot model when arena is not a World ('wheeled' or 'planar', as world.model).
+
     start: (x mm, y mm, heading rad) for every episode, or None to draw each start
     uniformly from free space (heading uniform) with `random`. random: an int seed, a
     np.random.RandomState or Generator (dm_control style); each episode's noise seed
@@ -51,14 +53,14 @@ class KheperaEnv(dm_env.Environment):
                  start: tuple[float, float, float] | None = None, random: Random = None,
                  action: str = "discrete", reward: str = "fitness", max_steps: int = MAX_STEPS,
                  goal_radius_mm: float = GOAL_RADIUS_MM, noise: bool = True, occlusion: bool = False,
-                 noise_seed: int | None = None):
+                 noise_seed: int | None = None, model: str = "wheeled"):
         if action not in ACTIONS:
             raise KhepmjError(f"action={action!r} is not one of {', '.join(ACTIONS)}")
         if reward not in REWARDS:
             raise KhepmjError(f"reward={reward!r} is not one of {', '.join(REWARDS)}")
         if int(max_steps) < 1:
             raise KhepmjError(f"max_steps={max_steps} must be at least 1")
-        world = arena if isinstance(arena, World) else World(arena)
+        world = arena if isinstance(arena, World) else World(arena, model=model)
         # one robot: a thread pool would only add overhead to every step
         self._sim = BatchSimulator(world, threads=1, max_steps=int(max_steps),
                                    goal_radius_mm=goal_radius_mm, noise=noise, occlusion=occlusion,

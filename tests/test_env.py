@@ -105,6 +105,7 @@ def test_planar_episode_is_the_evaluators_job(planar_paper_world):
     assert np.array_equal(poses, out.trajectories[0])
     assert np.ptp(poses[:, :2], axis=0).max() > 10.0
     assert env.render(48, 64).shape == (48, 64, 3)
+    assert KheperaEnv("empty", model="planar", random=0).world.robot_model == "planar"
 
 
 def episodes(env: KheperaEnv, n: int, actions: np.ndarray):
@@ -189,6 +190,7 @@ def test_render_shows_the_robot_moving():
     cols = np.nonzero(changed.any(axis=0))[0]
     assert cols.max() < 160 / 2  # ... in the left part of the picture, where x < 500 mm
     assert env.render(48, 64).shape == (48, 64, 3)
+    assert KheperaEnv("empty", model="planar", random=0).world.robot_model == "planar"
     with pytest.raises(KhepmjError, match="camera"):
         env.render(camera="nope")
     env.close()
