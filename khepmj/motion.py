@@ -10,7 +10,14 @@ Trade-off (docs/PERFORMANCE.md): one 10 ms physics step per control step is the
 cheapest setting that is stable under full-speed reversals every step and keeps the
 calibration within 2 %; 20 ms steps sink the wheels 4 mm into the soft floor contact
 and 2 substeps double the cost of every evaluation.
+The planar model (models/khepera-planar.xml, world.model: planar) has no wheels: its
+actuators are velocity servos of the base at the two wheels' contact points (forward
+m/s in the robot's frame) and one sideways. An action's wheel speeds, motor noise
+included, become those ground speeds (motor_map), scaled so that a forward step covers
+FORWARD_MM_PER_STEP and a turn 2 * FORWARD_MM_PER_STEP / WHEEL_BASE_MM, as the wheels do.
 """
+
+import numpy as np
 
 TIMESTEP_S = 0.01
 SUBSTEPS = 1
@@ -31,3 +38,19 @@ WHEEL_SPEED_RAD_S = (
 FORWARD, BACK, TURN_RIGHT, TURN_LEFT = 0, 1, 2, 3
 ACTION_NAMES = ("forward", "back", "turn right", "turn left")
 ACTION_WHEELS = ((1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0))
+
+# the planar base's wheel ground speed at the wheels' full speed: no wheel, no slip
+PLANAR_SPEED_M_S = FORWARD_MM_PER_STEP / 1000.0 / CONTROL_PERIOD_S
+
+
+def motor_map(model: str) -> np.ndarray:
+    """(nu, 2): the model's actuator controls from the wheel speeds (left, right) in rad/s.
+
+    wheeled: the wheels themselves. planar: each wheel's ground speed (m/s, the base's forward
+    velocity at the wheel's contact point; full speed covers FORWARD_MM_PER_STEP, and opposite
+    speeds turn 2 * FORWARD_MM_PER_STEP / WHEEL_BASE_MM per step), and 0 sideways.
+    """
+    if model == "wheeled":
+        return np.eye(2)
+    k = PLANAR_SPEED_M_S / WHEEL_SPEED_RAD_S
+    return np.array([[k, 0.0], [0.0, k], [0.0, 0.0]])

@@ -120,9 +120,10 @@ class SimulatorSettings:
     goal_radius_mm: float = GOAL_RADIUS_MM
     noise: bool = True
     occlusion: bool = False
+    model: str = "wheeled"  # the robot model (config key world.model)
 
     def build(self, threads: int | None = None, world: World | None = None, native: bool | None = None):
-        return BatchSimulator(world or World(self.arena), threads=threads, max_steps=self.max_steps,
+        return BatchSimulator(world or World(self.arena, self.model), threads=threads, max_steps=self.max_steps,
                               goal_radius_mm=self.goal_radius_mm, noise=self.noise,
                               occlusion=self.occlusion, native=native)
 
@@ -132,13 +133,18 @@ class BatchSimulator:
 
     native: run the C loop (None: when it builds; False: always the numpy loop). The
     numpy loop cuts a batch into one shard per core, run by worker processes
-    (khepmj.workers); a small batch, or threads=1, runs in this process.
+    (khepmj.workers); a small batch, or threads=1, runs in this process. native_rays: how the
+    C loop reads the rangefinders (khepmj.native.RAY_MODES; the same readings every way).
     """
 
     def __init__(self, world: World | None = None, threads: int | None = None,
                  max_steps: int = MAX_STEPS, goal_radius_mm: float = GOAL_RADIUS_MM,
-                 noise: bool = True, occlusion: bool = False, native: bool | None = None):
+                 noise: bool = True, occlusion: bool = False, native: bool | None = None,
+                 native_rays: str = "skip"):
         self.world = world if world is not None else World()
+        if native_rays not in native_lib.RAY_MODES:
+            raise KhepmjError(f"native_rays={native_rays!r} is not one of {', '.join(native_lib.RAY_MODES)}")
+        self.native_rays = native_rays
         self.threads = int(threads or os.cpu_count() or 1)
         if not 1 <= int(max_steps) <= MAX_STEPS_LIMIT:
             raise KhepmjError(f"max_steps = {max_steps} is out of range (must be 1 to {MAX_STEPS_LIMIT})")
@@ -157,7 +163,7 @@ class BatchSimulator:
         self._workers = None
         if self.threads > 1 and self._native is None:
             settings = SimulatorSettings(str(self.world.arena_path), self.max_steps, self.goal_radius_mm,
-                                         self.noise, self.occlusion)
+                                         self.noise, self.occlusion, self.world.robot_model)
             self._workers = Workers(self.threads, _worker_simulator, (settings,))
 
     @property
@@ -217,7 +223,7 @@ class BatchSimulator:
         try:
             steps, final_m, paths, unstable = native_lib.run_episodes(
                 self._native, self.world, genomes, jobs.genome, noise.job_keys(jobs.noise_seed), qpos0,
-                self.max_steps, self.goal_radius_mm, self.noise, self.threads, trajectory)
+                self.max_steps, self.goal_radius_mm, self.noise, self.threads, trajectory, self.native_rays)
         except RuntimeError as exc:
             raise KhepmjError(str(exc)) from None
         # distances and headings in numpy, exactly as the numpy loop computes them
@@ -227,7 +233,7 @@ class BatchSimulator:
         out.reached[:] = (out.final_distance_mm < self.goal_radius_mm) & ~unstable
         if trajectory:
             for i in range(n):
-                out.trajectories[i] = np.stack(poses(paths[i, :steps[i] + 1], 0), -1)
+                out.trajectories[i] = np.stack(self.world.poses(paths[i, :steps[i] + 1], 0), -1)
         return out
 
     def _evaluate_here(self, genomes: np.ndarray, jobs: Jobs, trajectory: bool) -> Outcomes:
@@ -303,7 +309,7 @@ class LockstepBatch:
         return self._time[self._ids].reshape(-1), self._qpos[self._ids][:, q:q + 2]
 
     def pose(self):
-        self.x, self.y, self.heading = poses(self._qpos[self._ids], self.world.base_qpos)
+        self.x, self.y, self.heading = self.world.poses(self._qpos[self._ids])
 
     def pose_array(self):
         return np.stack([self.x, self.y, self.heading], -1)
@@ -344,8 +350,9 @@ class LockstepBatch:
         self.apply(controller.wheel_speeds(controller.actions(out), motor_u))
 
     def apply(self, wheel_speeds):
-        """One control step of physics with these wheel speed targets (A, 2) in rad/s."""
-        self._ctrl[self._ids] = wheel_speeds
+        """One control step of physics with these wheel speed targets (A, 2) in rad/s (the world
+        turns them into its model's actuator controls)."""
+        self._ctrl[self._ids] = self.world.motor_ctrl(wheel_speeds)
         before = self._clock()
         self._physics.step(self._ids, nstep=motion.SUBSTEPS)
         # the sensors of the state the step started from, as mj_step (and rollout) record them
@@ -360,14 +367,6 @@ def blew_up(before, after) -> np.ndarray:
     (t0, xy0), (t1, xy1) = before, after
     jump_ok = (np.abs(xy1 - xy0) <= MAX_JUMP_M).all(axis=1)
     return ~(t1 > t0) | ~jump_ok
-
-
-def poses(qpos: np.ndarray, q: int):
-    """x mm, y mm, heading rad of robots whose free joint starts at column q of qpos rows."""
-    x = qpos[:, q] * 1000.0
-    y = qpos[:, q + 1] * 1000.0
-    w, qx, qy, qz = qpos[:, q + 3], qpos[:, q + 4], qpos[:, q + 5], qpos[:, q + 6]
-    return x, y, np.arctan2(2.0 * (w * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
 
 
 def distance_to(goal_mm, x_mm, y_mm) -> np.ndarray:

@@ -85,14 +85,15 @@ def main(argv=None):
     from khepmj.runs import RunDir, default_dir, evolve, open_state
     from khepmj.world import World
 
-    world = World(cfg.arena)
+    world = World(cfg.arena, model=cfg.world.model)
     if cfg.coevolution.scheme == "ga_fixed":
         world.check_start(*cfg.coevolution.fixed_start[:2], "coevolution.fixed_start")
     if rundir is None:
         rundir = RunDir.create(args.out or default_dir(cfg.method), cfg.to_dict())
     state = open_state(rundir, cfg, world)
     ev = cfg.evaluation
-    settings = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise, ev.occlusion)
+    settings = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise, ev.occlusion,
+                                 cfg.world.model)
     backend = make_backend(cfg.run.backend, settings, cfg.run.threads, cfg.run.ray_address, world,
                            cfg.run.ray_actors)
     progress = Progress(cfg.generations, state.generation, enabled=not args.no_progress)
@@ -129,7 +130,7 @@ def finish(cfg, world, rundir, state, video, plots):
 
         ev = cfg.evaluation
         sim = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise,
-                                ev.occlusion).build(cfg.run.threads, world)
+                                ev.occlusion, cfg.world.model).build(cfg.run.threads, world)
         if cfg.run.grid_png:
             res = render.write_grid_png(state.best, world, rundir.path / "grid.png",
                                         trials=cfg.run.grid_trials, seed=cfg.seed, simulator=sim)

@@ -181,7 +181,8 @@ def test_a_huge_max_steps_is_refused(paper_world):
 @pytest.mark.parametrize("native", [False, True])
 def test_an_unstable_robot_is_reported_not_scored(native):
     world = World("empty")
-    world.model.opt.gravity[2] = -1e11  # qacc beyond mjMAXVAL: MuJoCo resets the simulation
+    for model in (world.model, world.evaluator_model):  # the numpy loop's and the native loop's
+        model.opt.gravity[2] = -1e11  # qacc beyond mjMAXVAL: MuJoCo resets the simulation
     sim = BatchSimulator(world, threads=1, max_steps=50, native=native)
     genomes = np.zeros((1, controller.GENOME_LENGTH))
     out = sim.evaluate(genomes, Jobs.make(0, [300.0, 400.0], [300.0, 400.0], 0.0, [1, 2]))
@@ -218,6 +219,13 @@ def test_visual_geoms_are_invisible_to_the_ir(tmp_path):
     batch = LockstepBatch(sim, w_in, w_out, Jobs.make(0, 500.0, 545.0 - 24.5 - 20.0, np.pi / 2, 0))
     ir, _, _ = batch.readings(0)
     assert ir.max() == 0
+    # the native loop casts its own rays on its own model: a robot facing the decal drives through it
+    genome = np.zeros((1, controller.GENOME_LENGTH))
+    genome[0, controller.N_INPUTS * controller.N_HIDDEN:] = 1.0  # always forward
+    for native in (False, True):
+        out = BatchSimulator(world, threads=1, noise=False, max_steps=40, native=native).evaluate(
+            genome, Jobs.make(0, 500.0, 450.0, np.pi / 2, 0), trajectory=True)
+        assert out.trajectories[0][-1, 1] > 560.0, "no wall there"
     g = world.render_model.geom("decal").id
     assert world.render_model.geom_rgba[g, 3] == 1.0, "still drawn"
 

@@ -1,4 +1,4 @@
-"""Sensor curves against a wall and a lamp, with the shapes of Khepera Simulator 2.0."""
+"""Sensor curves against a wall and a lamp, with the shapes of Khepera Simulator 2.0, on both models."""
 
 import numpy as np
 import pytest
@@ -38,32 +38,32 @@ def test_ir_curve_is_the_reference_table():
     assert sensors.ir_counts(gaps[None, :], None)[0].tolist() == expected
 
 
-def test_ir_against_a_wall_at_ten_distances(empty_world):
+def test_ir_against_a_wall_at_ten_distances(model_empty_world):
     # front sensors (2, 3) facing the east wall (inner face at x = 1000 mm), site 24.5 mm ahead
     gaps = np.array([2.0, 10.0, 20.0, 29.0, 31.0, 35.0, 43.0, 50.0, 57.0, 70.0])
     x = 1000.0 - 24.5 - gaps
-    ir, _, _ = _readings(empty_world, x, np.full_like(x, 500.0), np.zeros_like(x))
+    ir, _, _ = _readings(model_empty_world, x, np.full_like(x, 500.0), np.zeros_like(x))
     assert ir[:, 2].tolist() == [_reference_wall_reading(g) for g in gaps]
     assert ir[:, 6].max() == 0, "the back sensors see nothing"
 
 
-def test_ir_noise_shape(empty_world):
-    ir, _, _ = _readings(empty_world, np.full(200, 500.0), np.full(200, 500.0), np.zeros(200), noisy=True)
+def test_ir_noise_shape(model_empty_world):
+    ir, _, _ = _readings(model_empty_world, np.full(200, 500.0), np.full(200, 500.0), np.zeros(200), noisy=True)
     assert ir.min() >= 0 and ir.max() <= 6, "nothing in range reads 0..6"
     x = np.full(200, 1000.0 - 24.5 - 36.0)
-    ir, _, _ = _readings(empty_world, x, np.full(200, 500.0), np.zeros(200), noisy=True)
+    ir, _, _ = _readings(model_empty_world, x, np.full(200, 500.0), np.zeros(200), noisy=True)
     clean = _reference_wall_reading(36.0)
     assert ir[:, 2].min() >= 0.9 * clean - 1e-9 and ir[:, 2].max() <= 1.1 * clean + 1e-9
     assert ir[:, 2].std() > 10
 
 
-def test_light_curve_against_the_lamp(empty_world):
-    lamp = empty_world.goal_mm
+def test_light_curve_against_the_lamp(model_empty_world):
+    lamp = model_empty_world.goal_mm
     # robot west of the lamp facing it: front sensors 2, 3 look straight at it
     d = np.array([5.0, 60.0, 120.0, 200.0, 240.0, 260.0, 400.0])
     x = lamp[0] - 24.5 - d
     # sensor 2 sits 5.5 mm left of the axis: put it on the lamp's line
-    _, light, _ = _readings(empty_world, x, np.full_like(x, lamp[1] - 5.5), np.zeros_like(x))
+    _, light, _ = _readings(model_empty_world, x, np.full_like(x, lamp[1] - 5.5), np.zeros_like(x))
     front = light[:, 2]
     assert front[0] < 100, "about 50 facing the lamp close up"
     assert np.all(np.diff(front[:6]) > 0), "dimmer with distance"
@@ -71,14 +71,14 @@ def test_light_curve_against_the_lamp(empty_world):
     assert light[:, 6].max() == pytest.approx(500.0), "the back sensors face away: dark"
     # 60 degrees off axis: nothing
     xy, direction = sensors.sensor_poses(np.array([lamp[0] - 100.0]), np.array([lamp[1]]),
-                                         np.array([np.deg2rad(61)]), empty_world.sensor_pos_mm,
-                                         empty_world.sensor_angle)
-    off = sensors.light_readings(xy, direction, empty_world.lamps_mm, None)
+                                         np.array([np.deg2rad(61)]), model_empty_world.sensor_pos_mm,
+                                         model_empty_world.sensor_angle)
+    off = sensors.light_readings(xy, direction, model_empty_world.lamps_mm, None)
     assert off[0, 2] == pytest.approx(500.0)
 
 
-def test_light_noise_is_5_percent(empty_world):
-    _, light, _ = _readings(empty_world, np.full(300, 300.0), np.full(300, 300.0), np.zeros(300), noisy=True)
+def test_light_noise_is_5_percent(model_empty_world):
+    _, light, _ = _readings(model_empty_world, np.full(300, 300.0), np.full(300, 300.0), np.zeros(300), noisy=True)
     assert light.min() >= 475 and light.max() <= 525 and light.std() > 5
 
 
