@@ -65,3 +65,7 @@ run:
   ray_actors: null           # Ray actors for this run (null: one per free CPU); fewer lets runs share a cluster
   grid_png: true             # the 100-start success picture at the end of a run
   grid_trials: 2
+  video: false               # best.mp4 of the best controller at the end of a run (--video)
+  video_starts: 4            # from that many of the 100 test starts, spread over the grid
+  video_every: 4             # a frame every 4 control steps
+  video_size: 480            # 480 x 480 pixels

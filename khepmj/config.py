@@ -95,6 +95,10 @@ class Run:
     ray_actors: int | None = field(default=None, metadata=_rng(1))  # None: one per free CPU of the cluster
     grid_png: bool = True
     grid_trials: int = field(default=2, metadata=_rng(1))
+    video: bool = False  # best.mp4 at the end of a run (also --video)
+    video_starts: int = field(default=4, metadata=_rng(1, 100))  # that many spread test starts, one after another
+    video_every: int = field(default=4, metadata=_rng(1))  # a frame every that many control steps
+    video_size: int = field(default=480, metadata=_rng(16, 4096))  # square frames of that many pixels
 
 
 @dataclass
@@ -205,7 +209,9 @@ def build(data: dict, source: str) -> Config:
 
 
 def check_combinations(cfg: Config, source: str) -> None:
-    """Refuse settings that would quietly turn one method into another."""
+    """Refuse settings that would quietly turn one method into another, or fail at a run's end."""
+    if cfg.run.video_size % 2:
+        raise KhepmjError(f"{source}: 'run.video_size' = {cfg.run.video_size} must be even (an H.264 MP4's frames are)")
     if cfg.coevolution.inter_generation and not cfg.robots.elitism:
         raise KhepmjError(f"{source}: 'coevolution.inter_generation: true' needs 'robots.elitism: true' (without "
                           "it no robot outlives a generation and the record is the current generation's alone)")

@@ -106,9 +106,17 @@ def main(argv=None):
     finally:
         progress.close()
         backend.close()
-    finish(cfg, world, rundir, state, args.video, plots)
+    video = finish(cfg, world, rundir, state, args.video or cfg.run.video, plots)
     print(f"done: best fitness {state.best_fitness:.2f} after {state.generation} generations "
           f"({time.perf_counter() - t0:.1f} s); results in {rundir.path}", file=sys.stderr)
+    look = [("evolution.png", "best and mean fitness over the generations (the paper's Fig. 6/7)"),
+            ("grid.png" if cfg.run.grid_png else None, "the 100 test starts, coloured by success"),
+            ("best.mp4" if video else None, "the best controller driving from a few test starts")]
+    for name, what in look:
+        if name is not None and (rundir.path / name).exists():
+            print(f"  {rundir.path / name}: {what}", file=sys.stderr)
+    if args.preset is not None:
+        print(f"  the paper's full-size run: python scripts/coevolve.py --method {cfg.method}", file=sys.stderr)
     return 0
 
 
@@ -125,7 +133,7 @@ def finish(cfg, world, rundir, state, video, plots):
         try:
             from khepmj import render
         except ImportError:
-            return
+            return False
         from khepmj.backends import SimulatorSettings
 
         ev = cfg.evaluation
@@ -137,8 +145,11 @@ def finish(cfg, world, rundir, state, video, plots):
             print(f"success rate of the best controller: {res['success_rate']:.2f} "
                   f"({cfg.run.grid_trials} trials; scripts/evaluate.py for the paper's 10)", file=sys.stderr)
         if video:
-            render.write_video(state.best, world, rundir.path / "best.mp4", max_steps=ev.max_steps,
+            r = cfg.run
+            render.write_video(state.best, world, rundir.path / "best.mp4", starts=r.video_starts,
+                               max_steps=ev.max_steps, size=(r.video_size, r.video_size), every=r.video_every,
                                seed=cfg.seed, simulator=sim)
+    return video
 
 
 if __name__ == "__main__":

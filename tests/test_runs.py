@@ -118,3 +118,14 @@ def test_a_run_made_with_set_extends_with_generations(reference, tmp_path):
     r = _run(["--resume", str(out), "--generations", "5", "--no-progress"])
     assert r.returncode == 0, r.stderr
     assert _log(out) == _log(reference)
+
+
+def test_not_on_a_terminal_progress_is_a_line_per_generation(tmp_path):
+    """A log or a pipe (`make demo | tee`) sees each generation: number, best, mean, reached, seconds."""
+    args = [a for a in TINY if a != "--no-progress"]
+    r = _run(args + ["--generations", "2", "--out", str(tmp_path / "run")])
+    assert r.returncode == 0, r.stderr
+    lines = [line for line in r.stderr.splitlines() if line.startswith("generation ")]
+    assert [line.split(":")[0] for line in lines] == ["generation 1/2", "generation 2/2"]
+    assert all("best " in line and "mean " in line and "reached " in line and line.endswith(" s") for line in lines)
+    assert f"{tmp_path / 'run' / 'evolution.png'}:" in r.stderr, "where to look"
