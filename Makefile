@@ -3,9 +3,9 @@ PYTHON ?= python3
 
 .PHONY: demo test run5
 
-demo:  ## set up, then run method 5 on the quick preset (about a minute on 2 cores)
+demo:  ## set up, then run method 2 at the paper's sizes on the planar robot, with a video (under 3 minutes)
 	$(PYTHON) -m pip install -q -e .
-	$(PYTHON) scripts/coevolve.py --method 5 --preset quick
+	$(PYTHON) scripts/coevolve.py --method 2 --preset demo
 
 test:  ## set up, then run the whole test suite
 	$(PYTHON) -m pip install -q -e ".[test,ray]"

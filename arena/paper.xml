@@ -1,8 +1,10 @@
 <!--
-  The default layout, in the spirit of the paper's (its figure is not available):
-  the lamp stands in the upper-right part of the arena behind an L-shaped wall,
-  so that from the lower and left parts the straight line to it is blocked and
-  from most of the arena it is beyond the 250 mm range of the light sensors.
+  The default layout (since 2026-12-14), in the spirit of the paper's (its figure is not
+  available) and calibrated on its Table 1 (docs/REPRODUCTION.md): the lamp inside a
+  360 x 435 mm room in the upper right whose one doorway (115 mm) opens to the west, and
+  nothing else. The light is sensed through the walls (Khepera Simulator 2.0's light passes
+  obstacles), so a robot that senses it must still find the way in. The layouts tried
+  before it are in arena/candidates/; the default until 2026-12-14 is arena/corner.xml.
   Units: metres (1 mm = 0.001); the arena spans x, y in [0, 1] m, floor at z = 0.
   The contract every arena file meets is in arena/README.md.
 -->
@@ -23,14 +25,10 @@
     <geom name="wall_north" type="box" pos="0.5 1.01 0.03" size="0.52 0.01 0.03" material="wall"/>
     <geom name="wall_west" type="box" pos="-0.01 0.5 0.03" size="0.01 0.52 0.03" material="wall"/>
     <geom name="wall_east" type="box" pos="1.01 0.5 0.03" size="0.01 0.52 0.03" material="wall"/>
-    <!-- the L in front of the lamp: a long bar below it and a short one to its left -->
-    <geom name="obstacle_bar" type="box" pos="0.72 0.62 0.03" size="0.2 0.015 0.03" material="obstacle"/>
-    <geom name="obstacle_post" type="box" pos="0.535 0.74 0.03" size="0.015 0.135 0.03" material="obstacle"/>
-    <!-- two more obstacles in the open part of the arena -->
-    <geom name="obstacle_block" type="box" pos="0.28 0.32 0.03" size="0.07 0.05 0.03" euler="0 0 30" material="obstacle"/>
-    <geom name="obstacle_pillar" type="cylinder" pos="0.70 0.25 0.03" size="0.06 0.03" material="obstacle"/>
-    <!-- the goal light: a site (not a geom, so rays and contacts never see it) -->
-    <site name="lamp" type="sphere" pos="0.85 0.85 0.03" size="0.017" rgba="1 0.9 0.1 1"/>
-    <light name="lamp" pos="0.85 0.85 0.08" dir="0 0 -1" diffuse="0.6 0.55 0.2" attenuation="1 0 20" castshadow="false"/>
+    <geom name="room_south" type="box" pos="0.8 0.55 0.03" size="0.16 0.015 0.03" material="obstacle"/>
+    <geom name="room_west_low" type="box" pos="0.625 0.62 0.03" size="0.015 0.085 0.03" material="obstacle"/>
+    <geom name="room_west_high" type="box" pos="0.625 0.91 0.03" size="0.015 0.09 0.03" material="obstacle"/>
+    <site name="lamp" type="sphere" pos="0.83 0.78 0.03" size="0.017" rgba="1 0.9 0.1 1"/>
+    <light name="lamp" pos="0.83 0.78 0.08" dir="0 0 -1" diffuse="0.6 0.55 0.2" attenuation="1 0 20" castshadow="false"/>
   </worldbody>
 </mujoco>

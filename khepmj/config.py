@@ -119,9 +119,19 @@ class Config:
 
 
 PRESETS = {
-    # a demonstration that finishes in about a minute on 2 cores
+    # a smoke test of any method in well under a minute on 2 cores (too short to learn much)
     "quick": {"generations": 8, "robots.population": 30, "patterns.population": 8,
               "evaluation.max_steps": 400, "run.grid_trials": 1},
+    # `make demo` (method 2): the paper's sizes on the planar model, the best controller filmed
+    "demo": {"world.model": "planar", "run.video": True, "run.video_starts": 3, "run.video_every": 8,
+             "run.video_size": 320},
+}
+# what a preset is for, said on the first line a run with it prints ({method}: the run's)
+PRESET_NOTES = {
+    "demo": ("demo: method {method} at the paper's sizes (100 robots, 100 generations, 2000 steps) on the planar "
+             "robot, the best controller filmed from 3 test starts. `make demo` runs method 2 (the GA, a new random "
+             "start each generation): of the paper's methods the one that learns the default layout in under "
+             "3 minutes on 2 cores; method 5 takes about an hour there (docs/PERFORMANCE.md)"),
 }
 
 

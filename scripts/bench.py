@@ -253,11 +253,13 @@ def generation_bench(args):
     from khepmj.world import World
 
     res = {}
+    model = args.models[0]  # the first of --models: the robot the generations run on
     for method in args.methods:
         cfg, _ = config.load(method)
-        world = World(args.arena or cfg.arena)
+        world = World(args.arena or cfg.arena, model)
         ev = cfg.evaluation
-        backend = LocalBackend(SimulatorSettings(str(world.arena_path), ev.max_steps), args.threads, world)
+        backend = LocalBackend(SimulatorSettings(str(world.arena_path), ev.max_steps, model=model), args.threads,
+                               world)
         evo = Evolution(cfg, world, backend.evaluate)
         state = initial_state(cfg, world)
         times, evals = [], []
@@ -269,7 +271,8 @@ def generation_bench(args):
                   f"{gen.row['wall_seconds']:.1f} s, reached {gen.row['reached_fraction']:.2f}", flush=True)
         backend.close()
         med = statistics.median(times)
-        res[f"method{method}"] = {"generations_timed": args.generations, "evaluations_per_generation": evals[0],
+        res[f"method{method}"] = {"model": model, "arena": world.arena_path.name,
+                                  "generations_timed": args.generations, "evaluations_per_generation": evals[0],
                                   "median_generation_s": med, "projected_100_generations_min": med * 100 / 60,
                                   "note": "early generations of random controllers: most evaluations run "
                                           "all 2000 steps, the slow end"}

@@ -22,7 +22,8 @@ def parse(argv=None):
     p.add_argument("--out", type=Path, help="run folder (default runs/method<N>-<timestamp>)")
     p.add_argument("--threads", type=int, help="cores to use (default all)")
     p.add_argument("--resume", type=Path, metavar="DIR", help="continue a run from its last generation")
-    p.add_argument("--preset", help="quick: 8 generations, 30 robots, 8 patterns, 400 steps")
+    p.add_argument("--preset", help="quick: 8 generations, 30 robots, 8 patterns, 400 steps; "
+                                    "demo: method 2 at the paper's sizes on the planar robot, with a video")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override any config key, e.g. --set robots.population=50 (repeatable)")
     p.add_argument("--backend", choices=["local", "ray"])
@@ -79,7 +80,7 @@ def main(argv=None):
     args = parse(argv)
     cfg, rundir = resolve(args)
 
-    from khepmj import plots
+    from khepmj import config, plots
     from khepmj.backends import SimulatorSettings, make_backend
     from khepmj.progress import Progress
     from khepmj.runs import RunDir, default_dir, evolve, open_state
@@ -97,6 +98,8 @@ def main(argv=None):
     backend = make_backend(cfg.run.backend, settings, cfg.run.threads, cfg.run.ray_address, world,
                            cfg.run.ray_actors)
     progress = Progress(cfg.generations, state.generation, enabled=not args.no_progress)
+    if args.preset in config.PRESET_NOTES:
+        print(config.PRESET_NOTES[args.preset].format(method=cfg.method), file=sys.stderr)
     print(f"method {cfg.method} ({cfg.coevolution.scheme}), {cfg.robots.population} robots, "
           f"{cfg.patterns.population} patterns, {cfg.generations} generations -> {rundir.path}",
           file=sys.stderr)

@@ -9,8 +9,8 @@ from khepmj.world import World  # noqa: E402
 
 
 @pytest.fixture(scope="session")
-def paper_world():
-    return World("paper")
+def corner_world():
+    return World("corner")
 
 
 @pytest.fixture(scope="session")
@@ -30,5 +30,5 @@ def model_empty_world(request):
 
 
 @pytest.fixture(scope="session")
-def planar_paper_world():
-    return World("paper", model="planar")
+def planar_corner_world():
+    return World("corner", model="planar")

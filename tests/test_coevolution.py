@@ -28,9 +28,9 @@ SMALL = ["robots.population=10", "patterns.population=5", "evaluation.max_steps=
 
 @pytest.mark.parametrize("method,expected", [(1, 10), (2, 10), (3, 10 * 5 * 3), (5, 10 * 5 * 3),
                                              (6, 3 * 5 + 10 * 3 * 2), (8, 3 * 5 + 10 * 3 * 2)])
-def test_evaluations_per_generation(paper_world, method, expected):
-    cfg, evo = _evolution(paper_world, method, SMALL)
-    _, gen = evo.step(initial_state(cfg, paper_world))
+def test_evaluations_per_generation(corner_world, method, expected):
+    cfg, evo = _evolution(corner_world, method, SMALL)
+    _, gen = evo.step(initial_state(cfg, corner_world))
     assert gen.row["evaluations"] == expected
 
 
@@ -49,9 +49,9 @@ def test_sharing_counts_neighbours_within_R():
     np.testing.assert_array_equal(sharing_counts(pts, 250), [2, 2, 1])
 
 
-def test_inter_generation_fitness_is_the_mean_of_a_survivors_values(paper_world):
-    cfg, evo = _evolution(paper_world, 8, SMALL)
-    state = initial_state(cfg, paper_world)
+def test_inter_generation_fitness_is_the_mean_of_a_survivors_values(corner_world):
+    cfg, evo = _evolution(corner_world, 8, SMALL)
+    state = initial_state(cfg, corner_world)
     seen = []
     for _ in range(3):
         before = state
@@ -79,14 +79,14 @@ def test_record_window_drops_the_oldest():
     assert inter_generation_fitness(h, "mean")[0] == 3.0
 
 
-def test_sharing_spreads_the_patterns(paper_world):
+def test_sharing_spreads_the_patterns(corner_world):
     spreads = {}
     for method in (3, 4):
         vals = []
         for seed in (0, 1, 2):
-            cfg, evo = _evolution(paper_world, method, SMALL + [f"seed={seed}", "patterns.population=10",
+            cfg, evo = _evolution(corner_world, method, SMALL + [f"seed={seed}", "patterns.population=10",
                                                                 "robots.population=6"])
-            state = initial_state(cfg, paper_world)
+            state = initial_state(cfg, corner_world)
             for _ in range(6):
                 state, gen = evo.step(state)
             vals.append(spread_mm(state.patterns))
@@ -94,13 +94,13 @@ def test_sharing_spreads_the_patterns(paper_world):
     assert spreads[4] > 1.5 * spreads[3], spreads
 
 
-def test_patterns_never_start_in_obstacles(paper_world):
-    cfg, evo = _evolution(paper_world, 3, SMALL + ["patterns.mutation_rate=1.0",
+def test_patterns_never_start_in_obstacles(corner_world):
+    cfg, evo = _evolution(corner_world, 3, SMALL + ["patterns.mutation_rate=1.0",
                                                    "patterns.mutation_sigma_mm=400"])
-    state = initial_state(cfg, paper_world)
+    state = initial_state(cfg, corner_world)
     for _ in range(3):
         state, gen = evo.step(state)
-        assert paper_world.is_free(gen.patterns[:, 0], gen.patterns[:, 1]).all()
+        assert corner_world.is_free(gen.patterns[:, 0], gen.patterns[:, 1]).all()
 
 
 def test_method1_learns_to_reach_the_lamp(empty_world):

@@ -18,7 +18,7 @@ from khepmj.fitness import B_MM, A  # noqa: E402
 from khepmj.simulator import BatchSimulator, Jobs  # noqa: E402
 from khepmj.world import World  # noqa: E402
 
-WORLD = World()
+WORLD = World("corner")  # its obstacle_block and open floor are named below
 SHORT = 50  # steps per episode in the conformance tests: two episodes end in each sequence
 NEAR_GOAL = (WORLD.goal_mm[0] - 100.0, WORLD.goal_mm[1], 0.0)  # 100 mm west of the lamp, facing it
 
@@ -93,13 +93,13 @@ def test_episode_is_the_evaluators_job(genome_kind, action, reward, max_steps):
         assert rewards.sum() + A * (B_MM - 100.0) == pytest.approx(out.fitness[0], abs=1e-9)
 
 
-def test_planar_episode_is_the_evaluators_job(planar_paper_world):
+def test_planar_episode_is_the_evaluators_job(planar_corner_world):
     """The environment on the planar model: the same poses as the evaluator's job, bit for bit."""
     genome = np.random.default_rng(3).normal(0.0, 2.0, controller.GENOME_LENGTH)
-    env = KheperaEnv(planar_paper_world, random=5, max_steps=150)
+    env = KheperaEnv(planar_corner_world, random=5, max_steps=150)
     last, poses, _ = run_controller(env, genome, "discrete")
     x, y, h = env.start
-    with BatchSimulator(planar_paper_world, max_steps=150) as sim:
+    with BatchSimulator(planar_corner_world, max_steps=150) as sim:
         out = sim.evaluate(genome, Jobs.make(0, x, y, h, env.noise_seed), trajectory=True)
     assert env.steps == out.steps[0]
     assert np.array_equal(poses, out.trajectories[0])

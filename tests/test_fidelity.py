@@ -29,11 +29,12 @@ def test_test_starts_are_off_the_goal_distinct_and_free(arena):
     assert world.is_free(pts[:, 0], pts[:, 1]).all()
 
 
-def test_an_all_zero_genome_gets_no_free_success(paper_world):
-    """Before: grid point (850, 850) lay on paper.xml's lamp, a success at step 0 in every trial."""
+def test_an_all_zero_genome_gets_no_free_success(corner_world):
+    """Before: grid point (850, 850) lay on corner.xml's lamp (the default until 2026-12-14), a
+    success at step 0 in every trial."""
     from khepmj.protocol import success_rate
 
-    sim = BatchSimulator(paper_world, max_steps=1)
+    sim = BatchSimulator(corner_world, max_steps=1)
     res = success_rate(np.zeros(controller.GENOME_LENGTH), simulator=sim, trials=1)
     assert res["success_rate"] == 0.0
 
@@ -79,9 +80,9 @@ def _evo(world, method, sets):
     return cfg, Evolution(cfg, world, rec), rec
 
 
-def test_without_robot_elitism_the_top_k_are_last_generations_best(paper_world):
-    cfg, evo, rec = _evo(paper_world, 6, ["robots.elitism=false"])
-    state, _ = evo.step(initial_state(cfg, paper_world))
+def test_without_robot_elitism_the_top_k_are_last_generations_best(corner_world):
+    cfg, evo, rec = _evo(corner_world, 6, ["robots.elitism=false"])
+    state, _ = evo.step(initial_state(cfg, corner_world))
     genomes, jobs, out = rec.calls[1]  # the robots' evaluation of generation 0
     fit = out.fitness.reshape(10, -1).mean(axis=1)
     best3 = genomes[np.argsort(-fit, kind="stable")[:3]]
@@ -93,9 +94,9 @@ def test_without_robot_elitism_the_top_k_are_last_generations_best(paper_world):
 
 
 @pytest.mark.parametrize("sets", [["patterns.elitism=false"], ["patterns.selection_rate=0.1"]])
-def test_the_judges_are_patterns_that_were_evaluated(paper_world, sets):
-    cfg, evo, rec = _evo(paper_world, 6, sets)
-    state = initial_state(cfg, paper_world)
+def test_the_judges_are_patterns_that_were_evaluated(corner_world, sets):
+    cfg, evo, rec = _evo(corner_world, 6, sets)
+    state = initial_state(cfg, corner_world)
     for _ in range(3):
         evaluated = state.patterns.copy()
         rec.calls.clear()
@@ -147,33 +148,33 @@ def test_the_two_parents_are_distinct():
     assert all(len(set(row)) == 2 for row in parents.astype(int))
 
 
-def test_patterns_bred_into_obstacles_are_bred_again(paper_world):
+def test_patterns_bred_into_obstacles_are_bred_again(corner_world):
     """Moving them to the nearest free cell piled them on the walls (share with less than 40 mm
     of clearance: 4.5 % of free space, 27 % after one round of nearest-cell repair)."""
     rng = np.random.default_rng(0)
     n = 2000
-    xy = paper_world.sample_free(rng, n)
+    xy = corner_world.sample_free(rng, n)
     patterns = np.column_stack([xy, rng.uniform(-np.pi, np.pi, n)])
     ops = ga.Operators(0.2, 0.8, 0.5, np.array([150.0, 150.0, 0.5]), True)
     new, _ = ga.next_generation(patterns, rng.random(n), ops, np.random.default_rng(1),
-                                accept=lambda c: bool(paper_world.is_free(c[0], c[1])))
-    new = repair(paper_world, new)[400:]
-    near_wall = (paper_world.clearance_mm(new[:, 0], new[:, 1]) < 40.0).mean()
-    free_share = (paper_world.clearance_mm(xy[:, 0], xy[:, 1]) < 40.0).mean()
+                                accept=lambda c: bool(corner_world.is_free(c[0], c[1])))
+    new = repair(corner_world, new)[400:]
+    near_wall = (corner_world.clearance_mm(new[:, 0], new[:, 1]) < 40.0).mean()
+    free_share = (corner_world.clearance_mm(xy[:, 0], xy[:, 1]) < 40.0).mean()
     assert near_wall < 1.5 * free_share + 0.01
 
 
 # --- 7. inputs that were accepted but wrong -------------------------------------------
 @pytest.mark.parametrize("bad", [np.nan, np.inf])
-def test_a_heading_that_is_not_finite_is_refused(paper_world, bad):
-    sim = BatchSimulator(paper_world, threads=1, max_steps=5)
+def test_a_heading_that_is_not_finite_is_refused(corner_world, bad):
+    sim = BatchSimulator(corner_world, threads=1, max_steps=5)
     with pytest.raises(KhepmjError, match="not finite"):
         sim.evaluate(np.zeros((1, controller.GENOME_LENGTH)), Jobs.make(0, 150.0, 150.0, bad, 0))
 
 
-def test_a_huge_max_steps_is_refused(paper_world):
+def test_a_huge_max_steps_is_refused(corner_world):
     with pytest.raises(KhepmjError, match="max_steps"):
-        BatchSimulator(paper_world, max_steps=2**31)
+        BatchSimulator(corner_world, max_steps=2**31)
     with pytest.raises(KhepmjError, match="evaluation.max_steps"):
         config.load(5, overrides=[f"evaluation.max_steps={2**31}"])
 
@@ -191,16 +192,16 @@ def test_an_unstable_robot_is_reported_not_scored(native):
     assert (out.steps < 50).all(), "the episode stops where the physics blew up"
 
 
-def test_unstable_jobs_are_counted_in_the_log(monkeypatch, paper_world):
+def test_unstable_jobs_are_counted_in_the_log(monkeypatch, corner_world):
     cfg, _ = config.load(2, overrides=["robots.population=6", "evaluation.max_steps=20"])
-    sim = BatchSimulator(paper_world, threads=1, max_steps=20)
+    sim = BatchSimulator(corner_world, threads=1, max_steps=20)
 
     def evaluate(genomes, jobs):
         out = sim.evaluate(genomes, jobs)
         out.unstable[:2] = True  # as if two jobs had blown up
         return out
 
-    state, gen = Evolution(cfg, paper_world, evaluate).step(initial_state(cfg, paper_world))
+    state, gen = Evolution(cfg, corner_world, evaluate).step(initial_state(cfg, corner_world))
     assert gen.row["unstable"] == 2 and np.isfinite(gen.row["mean_fitness"])
 
 

@@ -23,15 +23,15 @@ def test_robot_compiles_alone_with_named_parts():
     assert 0.06 <= mass <= 0.08, mass
 
 
-def test_sensor_sites_at_khepera_poses(paper_world):
+def test_sensor_sites_at_khepera_poses(corner_world):
     expected = np.array([[9.5, 23], [18, 17.5], [24.5, 5.5], [24.5, -5.5],
                          [18, -17.5], [9.5, -23], [-23, -9.5], [-23, 9.5]])
-    np.testing.assert_allclose(paper_world.sensor_pos_mm, expected, atol=1e-6)
-    facing = np.rad2deg(paper_world.sensor_angle)
+    np.testing.assert_allclose(corner_world.sensor_pos_mm, expected, atol=1e-6)
+    facing = np.rad2deg(corner_world.sensor_angle)
     np.testing.assert_allclose(np.cos(np.deg2rad(facing - [90, 45, 0, 0, -45, -90, 180, 180])), 1, atol=1e-9)
 
 
-@pytest.mark.parametrize("arena", ["paper", "empty", "maze", "open"])
+@pytest.mark.parametrize("arena", ["paper", "corner", "empty", "maze", "open"])
 def test_arenas_load(arena):
     w = World(arena)
     assert w.lamp_names[0] == "lamp"
@@ -39,12 +39,12 @@ def test_arenas_load(arena):
     assert len(w.free_cells()) > 10_000
 
 
-def test_paper_layout_blocks_some_straight_lines(paper_world):
+def test_corner_layout_blocks_some_straight_lines(corner_world):
     from khepmj.protocol import test_points
 
-    pts = test_points(paper_world)[:, :2]
-    blocked = paper_world.footprints.segment_blocked(pts, paper_world.goal_mm[None])
-    far = np.hypot(*(pts - paper_world.goal_mm).T) > 250
+    pts = test_points(corner_world)[:, :2]
+    blocked = corner_world.footprints.segment_blocked(pts, corner_world.goal_mm[None])
+    far = np.hypot(*(pts - corner_world.goal_mm).T) > 250
     assert blocked.sum() >= 10, "the lamp is behind an obstacle from some start points"
     assert far.mean() > 0.7, "from most start points the lamp is beyond the light range"
 
@@ -83,12 +83,12 @@ def test_bad_arenas_are_refused_clearly(tmp_path):
         World(_write(tmp_path, door))
 
 
-def test_start_inside_obstacle_refused(paper_world):
+def test_start_inside_obstacle_refused(corner_world):
     with pytest.raises(KhepmjError, match="overlaps 'obstacle_pillar'"):
-        paper_world.check_start(700, 250)
+        corner_world.check_start(700, 250)
     with pytest.raises(KhepmjError, match="outside the walls"):
-        paper_world.check_start(-100, 500)
-    paper_world.check_start(500, 500)
+        corner_world.check_start(-100, 500)
+    corner_world.check_start(500, 500)
 
 
 def test_planar_model_has_the_same_chassis_and_sensors():
@@ -106,8 +106,8 @@ def test_planar_model_has_the_same_chassis_and_sensors():
         np.testing.assert_array_equal(m.geom(name).size, wheeled.geom(name).size)
 
 
-def test_planar_world_poses_and_motors(planar_paper_world):
-    w = planar_paper_world
+def test_planar_world_poses_and_motors(planar_corner_world):
+    w = planar_corner_world
     assert w.pose_nq == 3 and w.model.nq == 3
     qpos = w.initial_states(300.0, 200.0, 3.5)[:, w.qpos_offset:w.qpos_offset + w.model.nq]
     x, y, heading = w.poses(qpos)

@@ -5,11 +5,11 @@ from khepmj.protocol import success_rate, test_jobs, test_points
 from khepmj.simulator import BatchSimulator
 
 
-def test_grid_is_in_free_space_and_deterministic(paper_world):
-    pts = test_points(paper_world)
+def test_grid_is_in_free_space_and_deterministic(corner_world):
+    pts = test_points(corner_world)
     assert pts.shape == (100, 3)
-    assert paper_world.is_free(pts[:, 0], pts[:, 1]).all()
-    np.testing.assert_array_equal(pts, test_points(paper_world))
+    assert corner_world.is_free(pts[:, 0], pts[:, 1]).all()
+    np.testing.assert_array_equal(pts, test_points(corner_world))
     moved = np.hypot(pts[:, 0] - np.tile(np.arange(50, 1000, 100), 10),
                      pts[:, 1] - np.repeat(np.arange(50, 1000, 100), 10))
     assert (moved > 0).sum() < 30, "only points near obstacles move"

@@ -20,7 +20,7 @@ from khepmj.ray_backend import RayBackend  # noqa: E402
 from khepmj.simulator import Jobs  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
-SETTINGS = SimulatorSettings("paper", max_steps=100)
+SETTINGS = SimulatorSettings("corner", max_steps=100)
 
 
 @pytest.fixture(scope="module")
@@ -31,19 +31,19 @@ def local_ray():
 
 
 @pytest.fixture(scope="module")
-def workload(paper_world):
+def workload(corner_world):
     rng = np.random.default_rng(7)
     genomes = rng.normal(0, 1, (40, GENOME_LENGTH))
     n = 200
-    pts = paper_world.sample_free(rng, n)
+    pts = corner_world.sample_free(rng, n)
     jobs = Jobs.make(np.arange(n) % 40, pts[:, 0], pts[:, 1], rng.uniform(-np.pi, np.pi, n),
                      rng.integers(0, 2**62, n))
     return genomes, jobs
 
 
 @pytest.fixture(scope="module")
-def expected(workload, paper_world):
-    backend = LocalBackend(SETTINGS, threads=2, world=paper_world)
+def expected(workload, corner_world):
+    backend = LocalBackend(SETTINGS, threads=2, world=corner_world)
     out = backend.evaluate(*workload)
     backend.close()
     assert len(set(out.final_distance_mm.tolist())) > 150, "different jobs differ"

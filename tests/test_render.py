@@ -37,16 +37,16 @@ def robot_centroid(frame: np.ndarray) -> np.ndarray | None:
     return np.array([cols.mean(), rows.mean()])
 
 
-def test_mp4_has_the_frames_and_the_robot_moves_as_recorded(paper_world, forward, tmp_path):
+def test_mp4_has_the_frames_and_the_robot_moves_as_recorded(corner_world, forward, tmp_path):
     out = tmp_path / "run.mp4"
-    n = render.write_video(forward, paper_world, out, starts=START, max_steps=40, size=(96, 96),
+    n = render.write_video(forward, corner_world, out, starts=START, max_steps=40, size=(96, 96),
                            every=1, hold_s=0)
     assert n == 41 == render.frame_count([40], 1, 30, hold_s=0)
     frames = iio.imread(out, index=None)
     assert frames.shape == (41, 96, 96, 3)
     assert frames.std() > 10  # not blank
     assert np.abs(frames[-1].astype(int) - frames[0]).mean() > 0.3  # changes over time
-    path = render.record(forward, paper_world, START, max_steps=40).trajectories[0]
+    path = render.record(forward, corner_world, START, max_steps=40).trajectories[0]
     assert len(path) == 41
     moved_mm = path[-1, :2] - path[0, :2]
     assert np.hypot(*moved_mm) > 150  # it did drive
@@ -59,9 +59,9 @@ def test_mp4_has_the_frames_and_the_robot_moves_as_recorded(paper_world, forward
     assert 0.12 < np.hypot(*moved_px) / 96 < 0.25
 
 
-def test_planar_video_poses_the_recorded_path(planar_paper_world, forward, tmp_path):
+def test_planar_video_poses_the_recorded_path(planar_corner_world, forward, tmp_path):
     out = tmp_path / "planar.mp4"
-    n = render.write_video(forward, planar_paper_world, out, starts=START, max_steps=40, size=(96, 96),
+    n = render.write_video(forward, planar_corner_world, out, starts=START, max_steps=40, size=(96, 96),
                            every=1, hold_s=0)
     frames = iio.imread(out, index=None)
     assert n == 41 and frames.shape == (41, 96, 96, 3)
@@ -69,9 +69,9 @@ def test_planar_video_poses_the_recorded_path(planar_paper_world, forward, tmp_p
     assert first is not None and last is not None and np.hypot(*(last - first)) > 10
 
 
-def test_gif_from_spread_test_points(paper_world, forward, tmp_path):
+def test_gif_from_spread_test_points(corner_world, forward, tmp_path):
     out = tmp_path / "run.gif"
-    n = render.write_video(forward, paper_world, out, starts=2, max_steps=10, size=(64, 48), fps=20,
+    n = render.write_video(forward, corner_world, out, starts=2, max_steps=10, size=(64, 48), fps=20,
                            every=5, hold_s=0.1)
     assert n == 2 * (3 + 2)  # steps 0, 5, 10 and two held frames, per start
     frames = iio.imread(out, index=None)
@@ -79,10 +79,10 @@ def test_gif_from_spread_test_points(paper_world, forward, tmp_path):
     assert frames.std() > 10
 
 
-def test_grid_png(paper_world, forward, tmp_path):
+def test_grid_png(corner_world, forward, tmp_path):
     out = tmp_path / "grid.png"
-    sim = BatchSimulator(paper_world, max_steps=20)
-    result = render.write_grid_png(forward, paper_world, out, trials=1, simulator=sim)
+    sim = BatchSimulator(corner_world, max_steps=20)
+    result = render.write_grid_png(forward, corner_world, out, trials=1, simulator=sim)
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     image = iio.imread(out)
     assert image.shape[0] >= 400 and image.shape[1] >= 400
@@ -90,11 +90,11 @@ def test_grid_png(paper_world, forward, tmp_path):
     assert len(result["per_point"]) == 100 and 0.0 <= result["success_rate"] <= 1.0
 
 
-def test_mp4_refuses_odd_sizes(paper_world, forward, tmp_path):
+def test_mp4_refuses_odd_sizes(corner_world, forward, tmp_path):
     with pytest.raises(KhepmjError, match="even"):
-        render.write_video(forward, paper_world, tmp_path / "a.mp4", starts=START, size=(95, 96))
+        render.write_video(forward, corner_world, tmp_path / "a.mp4", starts=START, size=(95, 96))
     with pytest.raises(KhepmjError, match=r"\.mp4 or \.gif"):
-        render.write_video(forward, paper_world, tmp_path / "a.avi", starts=START)
+        render.write_video(forward, corner_world, tmp_path / "a.avi", starts=START)
 
 
 def run_script(*args, env=None):
@@ -131,7 +131,7 @@ def test_script_bad_inputs(forward, tmp_path):
     assert_one_line_error(run_script(tmp_path / "nope.npz", "--out", out), "nope.npz", "not found")
     assert_one_line_error(run_script(tmp_path / "w.npz", "--out", out), "genome", "weights")
     assert_one_line_error(run_script(npz, "--out", out, "--size", "big"), "--size", "WIDTHxHEIGHT")
-    assert_one_line_error(run_script(npz, "--out", out, "--starts", "280,320,0"), "obstacle_block")
+    assert_one_line_error(run_script(npz, "--out", out, "--arena", "corner", "--starts", "280,320,0"), "obstacle_block")
     assert not out.exists()
 
 

@@ -90,7 +90,8 @@ def test_bad_inputs(reference, tmp_path):
     no_lamp = tmp_path / "nolamp.xml"
     no_lamp.write_text((ROOT / "arena" / "empty.xml").read_text().replace('name="lamp"', 'name="sun"'))
     assert "no site named 'lamp'" in _one_line_error(_run(["--arena", str(no_lamp), "--out", str(tmp_path / "x")]))
-    assert "overlaps" in _one_line_error(_run(["--method", "1", "--set", "coevolution.fixed_start=[700,250,0]",
+    assert "overlaps" in _one_line_error(_run(["--method", "1", "--arena", "corner",
+                                               "--set", "coevolution.fixed_start=[700,250,0]",
                                                "--set", "robots.population=4", "--out", str(tmp_path / "y")]))
     before = (reference / "log.csv").read_text()
     assert "already exists" in _one_line_error(_run(TINY + ["--out", str(reference)]))
@@ -129,3 +130,18 @@ def test_not_on_a_terminal_progress_is_a_line_per_generation(tmp_path):
     assert [line.split(":")[0] for line in lines] == ["generation 1/2", "generation 2/2"]
     assert all("best " in line and "mean " in line and "reached " in line and line.endswith(" s") for line in lines)
     assert f"{tmp_path / 'run' / 'evolution.png'}:" in r.stderr, "where to look"
+
+
+def test_the_demo_preset_learns_at_a_reduced_size(tmp_path):
+    """`make demo`'s preset (method 2, planar robot, a video at the end), made small: it learns."""
+    out = tmp_path / "demo"
+    r = _run(["--method", "2", "--preset", "demo", "--arena", "empty", "--generations", "12", "--out", str(out),
+              "--set", "robots.population=30", "--set", "evaluation.max_steps=500", "--set", "run.video_size=64",
+              "--set", "run.video_starts=2", "--set", "run.video_every=25", "--set", "run.grid_trials=1"])
+    assert r.returncode == 0, r.stderr
+    assert r.stderr.startswith("demo: method 2 at the paper's sizes"), r.stderr.splitlines()[0]
+    rows = _log(out)
+    assert float(rows[-1]["best_fitness"]) > float(rows[0]["best_fitness"])
+    assert float(rows[-1]["reached_fraction"]) > 0
+    assert (out / "best.mp4").stat().st_size > 0 and f"{out / 'best.mp4'}:" in r.stderr
+    assert "the paper's full-size run: python scripts/coevolve.py --method 2" in r.stderr

@@ -15,15 +15,15 @@ def _jobs(world, rng, n):
 
 
 @pytest.mark.parametrize("native", [None, False], ids=["native-loop", "numpy-loop"])
-def test_same_job_alone_in_batch_and_threads(paper_world, rng, native):
+def test_same_job_alone_in_batch_and_threads(corner_world, rng, native):
     genomes = rng.normal(0, 1, (50, GENOME_LENGTH))
-    jobs = _jobs(paper_world, rng, 500)
+    jobs = _jobs(corner_world, rng, 500)
     kw = dict(max_steps=150, native=native)
-    big2 = BatchSimulator(paper_world, threads=2, **kw).evaluate(genomes, jobs, trajectory=True)
-    big1 = BatchSimulator(paper_world, threads=1, **kw).evaluate(genomes, jobs)
+    big2 = BatchSimulator(corner_world, threads=2, **kw).evaluate(genomes, jobs, trajectory=True)
+    big1 = BatchSimulator(corner_world, threads=1, **kw).evaluate(genomes, jobs)
     np.testing.assert_array_equal(big2.final_distance_mm, big1.final_distance_mm)
     np.testing.assert_array_equal(big2.steps, big1.steps)
-    alone = BatchSimulator(paper_world, threads=1, **kw)
+    alone = BatchSimulator(corner_world, threads=1, **kw)
     for i in (0, 137, 499):
         one = alone.evaluate(genomes, jobs.take([i]), trajectory=True)
         assert one.final_distance_mm[0] == big2.final_distance_mm[i]
@@ -32,9 +32,9 @@ def test_same_job_alone_in_batch_and_threads(paper_world, rng, native):
     assert len({float(d) for d in big2.final_distance_mm}) > 400, "different jobs differ"
 
 
-def test_noise_seed_changes_the_result(paper_world, rng):
+def test_noise_seed_changes_the_result(corner_world, rng):
     genome = rng.normal(0, 1, (1, GENOME_LENGTH))
-    sim = BatchSimulator(paper_world, threads=1, max_steps=200)
+    sim = BatchSimulator(corner_world, threads=1, max_steps=200)
     a = sim.evaluate(genome, Jobs.make(0, 500, 500, 0.0, [1, 2]))
     assert a.final_distance_mm[0] != a.final_distance_mm[1]
 
@@ -51,24 +51,24 @@ def test_robot_stops_at_goal(empty_world):
     assert out.fitness[0] > 84
 
 
-def test_bad_jobs_refused(paper_world):
-    sim = BatchSimulator(paper_world, threads=1, max_steps=10)
+def test_bad_jobs_refused(corner_world):
+    sim = BatchSimulator(corner_world, threads=1, max_steps=10)
     with pytest.raises(KhepmjError, match="323 weights"):
         sim.evaluate(np.zeros((1, 100)), Jobs.make(0, 500, 500, 0, 0))
     with pytest.raises(KhepmjError, match="overlaps"):
         sim.evaluate(np.zeros((1, GENOME_LENGTH)), Jobs.make(0, 700, 250, 0, 0))
 
 
-def test_rollout_cut_anywhere_equals_one_rollout(paper_world, rng):
+def test_rollout_cut_anywhere_equals_one_rollout(corner_world, rng):
     """No solver warm start: a step depends on the state alone, so per-step calls change nothing."""
     import mujoco
     from mujoco import rollout
 
     from khepmj import motion
 
-    m = paper_world.model
-    pts = paper_world.sample_free(rng, 20)
-    s0 = paper_world.initial_states(pts[:, 0], pts[:, 1], rng.uniform(-3, 3, 20))
+    m = corner_world.model
+    pts = corner_world.sample_free(rng, 20)
+    s0 = corner_world.initial_states(pts[:, 0], pts[:, 1], rng.uniform(-3, 3, 20))
     ctrl = np.repeat(rng.choice([-1.0, 1.0], (20, 12, 2)), 10, axis=1) * motion.WHEEL_SPEED_RAD_S
     with rollout.Rollout(nthread=2) as r:
         datas = [mujoco.MjData(m) for _ in range(2)]
@@ -122,22 +122,22 @@ def test_native_loop_is_the_numpy_loop(arena, noise, model, rng, monkeypatch):
     assert 0 < a.reached.sum() < len(jobs), "the batch mixes robots that reach the lamp and robots that do not"
 
 
-def test_without_a_compiler_the_numpy_loop_runs(paper_world, monkeypatch, capfd):
+def test_without_a_compiler_the_numpy_loop_runs(corner_world, monkeypatch, capfd):
     from khepmj import native
 
     monkeypatch.setattr(native, "_loaded", None)
     monkeypatch.setattr(native, "_warned", False)
     monkeypatch.setattr(native, "_compiler", lambda: None)
-    sim = BatchSimulator(paper_world, threads=1, max_steps=20)
+    sim = BatchSimulator(corner_world, threads=1, max_steps=20)
     assert sim.loop == "numpy"
     assert "numpy loop" in capfd.readouterr().err
     assert sim.evaluate(np.zeros((1, GENOME_LENGTH)), Jobs.make(0, 500, 500, 0, 0)).steps[0] == 20
     with pytest.raises(KhepmjError, match="could not be built"):
-        BatchSimulator(paper_world, threads=1, native=True)
+        BatchSimulator(corner_world, threads=1, native=True)
     monkeypatch.undo()
-    assert BatchSimulator(paper_world, threads=1, occlusion=True).loop == "numpy"
+    assert BatchSimulator(corner_world, threads=1, occlusion=True).loop == "numpy"
     with pytest.raises(KhepmjError, match="casts no shadows"):
-        BatchSimulator(paper_world, threads=1, occlusion=True, native=True)
+        BatchSimulator(corner_world, threads=1, occlusion=True, native=True)
 
 
 def test_a_cached_build_that_does_not_load_is_rebuilt(tmp_path, monkeypatch):
@@ -157,7 +157,7 @@ def test_skipped_rays_read_what_cast_rays_read(model, rng):
     same paths as casting every ray, and as MuJoCo's own rangefinders, near and far from walls."""
     from khepmj.world import World
 
-    world = World("paper", model=model)
+    world = World("corner", model=model)
     genomes = rng.normal(0, 1, (40, GENOME_LENGTH))
     near = _lamp_jobs(world, rng, 60)  # starts near the L-shaped wall, the lamp and the walls
     pts = world.sample_free(rng, 60)

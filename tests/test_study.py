@@ -177,13 +177,13 @@ def test_growth_and_a_cell_resumes_from_elsewhere(study, tmp_path):
     assert r.returncode == 0, r.stderr
 
 
-def test_fingerprint(empty_world, paper_world):
+def test_fingerprint(empty_world, corner_world):
     one = fingerprint(empty_world, max_steps=150, threads=1)
     assert fingerprint(empty_world, max_steps=150, threads=2) == one
     assert fingerprint(empty_world, max_steps=150, threads=1, native=False) == one
     assert fingerprint(empty_world, max_steps=100, threads=2) != one
     assert fingerprint(empty_world, max_steps=150, goal_radius_mm=60.0, threads=2) != one
-    assert fingerprint(paper_world, max_steps=150, threads=2) != one
+    assert fingerprint(corner_world, max_steps=150, threads=2) != one
 
 
 def test_mann_whitney():

@@ -1,7 +1,7 @@
 <!--
   Candidate default layout (room), tried for issue 12's calibration on Table 1
   (docs/REPRODUCTION.md).
-  The lamp inside a 300 x 300 mm room in the upper right whose one doorway (120 mm) opens
+  The lamp inside a 360 x 435 mm room in the upper right whose one doorway (115 mm) opens
   to the west: the light is sensed through the walls (KS light passes obstacles), the way in
   must be found. Two obstacles in the open.
   Units: metres; the arena spans x, y in [0, 1] m. Contract: arena/README.md.

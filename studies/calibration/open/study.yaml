@@ -7,7 +7,7 @@ seeds:
 - 0
 - 1
 - 2
-arena: arena/candidates/open.xml
+arena: arena/open.xml
 preset: null
 generations: null
 set:

@@ -7,6 +7,13 @@ seeds:
 - 0
 - 1
 - 2
+- 3
+- 4
+- 5
+- 6
+- 7
+- 8
+- 9
 arena: arena/candidates/room.xml
 preset: null
 generations: null

@@ -1,7 +1,7 @@
 method: 1
 seed: 0
 generations: 100
-arena: arena/candidates/open.xml
+arena: arena/open.xml
 world:
   model: planar
 evaluation:

@@ -1,7 +1,7 @@
 method: 2
 seed: 0
 generations: 100
-arena: arena/candidates/open.xml
+arena: arena/open.xml
 world:
   model: planar
 evaluation:
