@@ -12,5 +12,5 @@ test:  ## set up, then run the whole test suite
 	$(PYTHON) -m ruff check .
 	MUJOCO_GL=$${MUJOCO_GL:-egl} $(PYTHON) -m pytest -q
 
-run5:  ## the paper's method 5 at the paper's sizes (about 42 minutes on 2 cores)
+run5:  ## the paper's method 5 at the paper's sizes (generations 0-1 project to 36 min on the planar robot, over twice that on wheels)
 	$(PYTHON) scripts/coevolve.py --method 5
