@@ -11,9 +11,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from recording import Recorder
 
 from khepmj import config, hall_of_fame
-from khepmj.backends import LocalBackend, SimulatorSettings
 from khepmj.coevolution import Evolution, State, _jobs, initial_state, shared_difficulty, sharing_counts
 from khepmj.errors import KhepmjError
 from khepmj.study_folder import evaluations_per_generation, parse_methods
@@ -23,20 +23,6 @@ COEVOLVE = [sys.executable, str(ROOT / "scripts" / "coevolve.py")]
 # archive_min_distance_mm=0: every generation one pattern enters (nobody reaches the lamp in 20 steps)
 SMALL = ["robots.population=6", "patterns.population=4", "evaluation.max_steps=20",
          "coevolution.archive_size=2", "coevolution.archive_sample=2", "coevolution.archive_min_distance_mm=0"]
-
-
-class Recorder:
-    """A backend that keeps what each call evaluated."""
-
-    def __init__(self, world, max_steps):
-        self.backend = LocalBackend(SimulatorSettings(str(world.arena_path), max_steps, 50.0, True, False),
-                                    threads=1, world=world)
-        self.calls = []
-
-    def __call__(self, genomes, jobs):
-        out = self.backend.evaluate(genomes, jobs)
-        self.calls.append((np.array(genomes), jobs, out))
-        return out
 
 
 def _evo(world, method, sets=SMALL):

@@ -5,9 +5,9 @@ import sys
 
 import numpy as np
 import pytest
+from recording import Recorder
 
 from khepmj import config, controller, ga
-from khepmj.backends import LocalBackend, SimulatorSettings
 from khepmj.coevolution import Evolution, f_max, initial_state, repair, shared_difficulty
 from khepmj.errors import KhepmjError
 from khepmj.protocol import GOAL_MARGIN_MM, MIN_SEPARATION_MM, test_points
@@ -59,24 +59,10 @@ def test_a_layout_too_small_for_100_starts_is_refused(tmp_path):
 
 
 # --- 4. elitism and selection rates --------------------------------------------------
-class Recorder:
-    """A backend that keeps what each call evaluated."""
-
-    def __init__(self, world, max_steps=40):
-        self.backend = LocalBackend(SimulatorSettings(str(world.arena_path), max_steps, 50.0, True, False),
-                                    threads=1, world=world)
-        self.calls = []
-
-    def __call__(self, genomes, jobs):
-        out = self.backend.evaluate(genomes, jobs)
-        self.calls.append((np.array(genomes), jobs, out))
-        return out
-
-
 def _evo(world, method, sets):
     cfg, _ = config.load(method, overrides=["robots.population=10", "patterns.population=10",
                                             "evaluation.max_steps=40", *sets])
-    rec = Recorder(world)
+    rec = Recorder(world, 40)
     return cfg, Evolution(cfg, world, rec), rec
 
 
