@@ -158,8 +158,11 @@ def run(opts: Options) -> int:
     from khepmj.study_progress import Progress
     from khepmj.study_report import write_report
 
+    models = {c.world.model for c in configs.values()}
+    if len(models) > 1:
+        raise KhepmjError("the methods' configs differ in 'world.model': a study runs one robot model for all")
     cfg0 = configs[methods[0]]
-    world = World(d.arena)
+    world = World(d.arena, model=cfg0.world.model)  # the cells, their test and the fingerprint: the config's robot
     e = cfg0.evaluation
     fp = fingerprint(world, e.max_steps, e.goal_radius_mm, e.noise, e.occlusion, threads=cfg0.run.threads)
     root = Path(opts.out)
@@ -174,7 +177,8 @@ def run(opts: Options) -> int:
     if not (root / ".gitignore").exists():
         # a finished cell needs no checkpoint (250 kB at the paper's sizes); an unfinished one without it restarts
         atomic_write(root / ".gitignore", b"*/checkpoint.npz\n.*.tmp/\n")
-    settings = SimulatorSettings(str(world.arena_path), e.max_steps, e.goal_radius_mm, e.noise, e.occlusion)
+    settings = SimulatorSettings(str(world.arena_path), e.max_steps, e.goal_radius_mm, e.noise, e.occlusion,
+                                 model=world.robot_model)
     backend = make_backend(cfg0.run.backend, settings, cfg0.run.threads, cfg0.run.ray_address, world,
                            cfg0.run.ray_actors)
     loop = getattr(getattr(backend, "simulator", None), "loop", backend.name)

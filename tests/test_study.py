@@ -199,3 +199,27 @@ def test_mann_whitney():
             a, b = np.round(a), np.round(b)
         want = scipy_stats.mannwhitneyu(a, b, alternative="greater", method="asymptotic" if tied else "exact")
         assert stats.mann_whitney_greater(a, b)[1] == pytest.approx(want.pvalue, rel=1e-9)
+
+
+def test_a_study_simulates_the_robot_its_config_names(tmp_path):
+    """world.model=planar: the cells, their test and the fingerprint all use the planar robot, not the default."""
+    from khepmj.protocol import success_rate
+    from khepmj.runs import RunDir
+    from khepmj.simulator import BatchSimulator
+    from khepmj.world import World
+
+    out = tmp_path / "planar"
+    args = _with("--methods", "2")
+    args[args.index("--seeds") + 1] = "0"
+    r = _run(args + ["--set", "world.model=planar", "--test-trials", "2", "--out", str(out)])
+    assert r.returncode == 0, r.stderr
+    planar, wheeled = World("empty", model="planar"), World("empty")
+    cell = json.loads((out / "m2-s0" / "cell.json").read_text())
+    assert cell["fingerprint"] == fingerprint(planar, max_steps=150)
+    assert cell["fingerprint"] != fingerprint(wheeled, max_steps=150)
+    genome = RunDir.open(out / "m2-s0").best_genome()
+    recorded = json.loads((out / "m2-s0" / "success.json").read_text())["per_point"]
+    # the recorded test is the planar robot's (150 steps as the study's cells had)
+    with BatchSimulator(planar, max_steps=150) as sim:
+        mine = success_rate(genome, planar, 2, 0, simulator=sim)["per_point"]
+    assert recorded == mine

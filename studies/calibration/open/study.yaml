@@ -10,7 +10,6 @@ seeds:
 arena: arena/open.xml
 preset: null
 generations: null
-set:
-  world.model: planar
+set: {}
 test_trials: 10
 test_seed: 0

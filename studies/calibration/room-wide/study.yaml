@@ -17,7 +17,6 @@ seeds:
 arena: arena/candidates/room-wide.xml
 preset: null
 generations: null
-set:
-  world.model: planar
+set: {}
 test_trials: 10
 test_seed: 0
