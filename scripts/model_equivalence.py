@@ -14,7 +14,12 @@ The issue's full check (best controllers of methods 2, 5, 8 within 5 points on b
 
     python scripts/model_equivalence.py --methods 2 5 8 --seeds 0 1 2 3 4 5 6 7 8 9 --trials 10
 
-(hours at the paper's sizes: docs/PERFORMANCE.md projects them).
+(hours at the paper's sizes: docs/PERFORMANCE.md projects them). Or, from runs already made, the
+finished cells of studies on either model (each best controller tested on both, with the study's
+own test seed, so that its own model's rate is the one its success.json records):
+
+    python scripts/model_equivalence.py --studies studies/paper studies/paper-wheeled --methods 1 2 \
+        --trials 10 --json docs/equivalence-paper.json
 """
 
 import argparse
@@ -28,6 +33,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from khepmj.cli import run  # noqa: E402
+from khepmj.errors import KhepmjError  # noqa: E402
 
 MODELS = ("wheeled", "planar")
 # two-sided 95 % Student t quantiles by degrees of freedom (1..30); beyond, the normal's
@@ -69,7 +75,24 @@ def evolve(method: int, seed: int, model: str, overrides: list[str], preset: str
     return state.best, time.perf_counter() - t0, cfg
 
 
-def test_on(genome, cfg, model: str, trials: int, threads: int | None) -> float:
+def study_cells(folders: list[Path], methods: list[int]):
+    """(method, seed, trained model, best genome, config, test seed, recorded rate) of each finished cell."""
+    from khepmj import config
+    from khepmj.runs import RunDir
+    from khepmj.study_folder import finished_cells, load_definition
+
+    for folder in folders:
+        d = load_definition(folder)
+        for method, seed, path in finished_cells(folder):
+            if method not in methods:
+                continue
+            run = RunDir.open(path)
+            cfg = config.build(run.config(), str(path / "config.yaml"))
+            recorded = json.loads((path / "success.json").read_text())["success_rate"]
+            yield method, seed, cfg.world.model, run.best_genome(), cfg, d.test_seed, recorded
+
+
+def test_on(genome, cfg, model: str, trials: int, threads: int | None, seed: int | None = None) -> float:
     from khepmj.protocol import success_rate
     from khepmj.simulator import BatchSimulator
     from khepmj.world import World
@@ -78,7 +101,8 @@ def test_on(genome, cfg, model: str, trials: int, threads: int | None) -> float:
     world = World(cfg.arena, model=model)
     with BatchSimulator(world, threads=threads, max_steps=ev.max_steps, goal_radius_mm=ev.goal_radius_mm,
                         noise=ev.noise, occlusion=ev.occlusion) as sim:
-        return success_rate(genome, world, trials, seed=cfg.seed, simulator=sim)["success_rate"]
+        return success_rate(genome, world, trials, seed=cfg.seed if seed is None else seed,
+                            simulator=sim)["success_rate"]
 
 
 def summarise(rows: list[dict]) -> dict:
@@ -114,11 +138,23 @@ def main() -> int:
     p.add_argument("--trials", type=int, default=2, help="trials per test start point (paper: 10)")
     p.add_argument("--threads", type=int)
     p.add_argument("--json", type=Path)
+    p.add_argument("--studies", type=Path, nargs="+", metavar="DIR",
+                   help="test the best controllers of these studies' finished cells instead of evolving")
     args = p.parse_args()
     rows = []
     print(f"{'method':>6} {'seed':>4} {'trained on':>10} {'train s':>8} {'on wheeled':>10} {'on planar':>10}",
           flush=True)
-    for method in args.methods:
+    for method, seed, trained, genome, cfg, test_seed, recorded in study_cells(args.studies or [], args.methods):
+        row = {"method": method, "seed": seed, "trained_on": trained, "train_wall_s": None}
+        for tested in MODELS:
+            row[f"rate_on_{tested}"] = test_on(genome, cfg, tested, args.trials, args.threads, test_seed)
+        if args.trials == 10 and abs(row[f"rate_on_{trained}"] - recorded) > 1e-9:
+            raise KhepmjError(f"method {method} seed {seed}: tested again on {trained}, {row[f'rate_on_{trained}']}"
+                              f" against its recorded {recorded}: the simulator changed since the study")
+        rows.append(row)
+        print(f"{method:>6} {seed:>4} {trained:>10} {'':>8} {row['rate_on_wheeled']:>10.3f} "
+              f"{row['rate_on_planar']:>10.3f}", flush=True)
+    for method in [] if args.studies else args.methods:
         for seed in args.seeds:
             for trained in MODELS:
                 genome, wall, cfg = evolve(method, seed, trained, args.overrides, args.preset, args.threads)
