@@ -34,6 +34,7 @@ typedef struct {
   double sensor_angle[N_SENSORS];
   const double* lamps_mm;          // (nlamp, 2)
   double goal_mm[2];
+  const double* job_lamps_mm;      // (n, nlamp, 2): each simulation's own lamps, the goal first; or NULL
   // sensor and motor models (khepmj/sensors.py, khepmj/motion.py)
   int n_ir_edges;
   double ir_edges_mm[MAX_IR_EDGES];      // the IR step curve: counts[i] for edges[i-1] < d <= edges[i]
@@ -275,8 +276,8 @@ static double heading_of(const Episodes* e, const double* q) {
 }
 
 // the actuator controls for one control step from this state's readings
-static void control(const Episodes* e, const double* range_m, const double* w, uint64_t key, int step,
-                    double x, double y, const double* q, double* ctrl) {
+static void control(const Episodes* e, const double* lamps_mm, const double* range_m, const double* w,
+                    uint64_t key, int step, double x, double y, const double* q, double* ctrl) {
   double u[N_CHANNELS];
   if (e->noisy) {
     for (int c = 0; c < N_CHANNELS; c++) {
@@ -304,7 +305,7 @@ static void control(const Episodes* e, const double* range_m, const double* w, u
   int near = 0;
   for (int l = 0; l < e->nlamp; l++) {
     // squared, with 1 mm to spare: beyond the reach every sensor reads the dark 500 anyway
-    double dx = x - e->lamps_mm[2 * l], dy = y - e->lamps_mm[2 * l + 1];
+    double dx = x - lamps_mm[2 * l], dy = y - lamps_mm[2 * l + 1];
     double reach = e->light_range_mm + e->sensor_reach_mm + 1.0;
     near |= dx * dx + dy * dy < reach * reach;
   }
@@ -317,7 +318,7 @@ static void control(const Episodes* e, const double* range_m, const double* w, u
       double facing = heading + e->sensor_angle[k];
       double dim = 0.0;
       for (int l = 0; l < e->nlamp; l++) {
-        double dx = e->lamps_mm[2 * l] - px, dy = e->lamps_mm[2 * l + 1] - py;
+        double dx = lamps_mm[2 * l] - px, dy = lamps_mm[2 * l + 1] - py;
         double dl = hypot(dx, dy);
         double angle = remainder_py(atan2(dy, dx) - facing + M_PI, 2 * M_PI) - M_PI;
         if (dl < e->light_range_mm && fabs(angle) < e->light_half_angle) {
@@ -361,6 +362,9 @@ static void episode(const mjModel* m, mjData* d, int sim, void* arg) {
   const Episodes* e = (const Episodes*)arg;
   const double* w = e->genomes + e->genome[sim] * (N_INPUTS * N_HIDDEN + N_HIDDEN * 2);
   const double* q = d->qpos + e->base_qpos;
+  // a job's own goal lamp (the first of its lamps) moves the light and the goal; else the world's
+  const double* lamps = e->job_lamps_mm ? e->job_lamps_mm + (size_t)sim * e->nlamp * 2 : e->lamps_mm;
+  const double* goal = e->job_lamps_mm ? lamps : e->goal_mm;
   double* path = e->path ? e->path + (size_t)sim * (e->max_steps + 1) * e->pose_nq : NULL;
   memcpy(d->qpos, e->qpos0 + (size_t)sim * e->nq, sizeof(double) * e->nq);
   mju_zero(d->qvel, m->nv);
@@ -375,10 +379,10 @@ static void episode(const mjModel* m, mjData* d, int sim, void* arg) {
     if (path) memcpy(path + (size_t)step * e->pose_nq, q, sizeof(double) * e->pose_nq);
     double x = q[0] * 1000.0, y = q[1] * 1000.0;
     // the goal test as numpy's (hypot), only where the squared distance leaves it in doubt
-    double gx = x - e->goal_mm[0], gy = y - e->goal_mm[1], doubt = e->goal_radius_mm + 1.0;
+    double gx = x - goal[0], gy = y - goal[1], doubt = e->goal_radius_mm + 1.0;
     int reached = gx * gx + gy * gy < doubt * doubt && hypot(gx, gy) < e->goal_radius_mm;
     if (unstable || reached || step >= e->max_steps) break;
-    control(e, range_m, w, e->key[sim], step, x, y, q, d->ctrl);
+    control(e, lamps, range_m, w, e->key[sim], step, x, y, q, d->ctrl);
     double time = d->time, x0 = q[0], y0 = q[1];
     // mj_step leaves the kinematics (and MuJoCo's sensors) of the state it started from: the
     // rays are cast there, as the lockstep loop reads the rangefinders

@@ -44,6 +44,7 @@ class Episodes(ctypes.Structure):
         ("range_adr", ctypes.c_int * 8),
         ("sensor_pos_mm", (ctypes.c_double * 2) * 8), ("sensor_angle", ctypes.c_double * 8),
         ("lamps_mm", ctypes.POINTER(ctypes.c_double)), ("goal_mm", ctypes.c_double * 2),
+        ("job_lamps_mm", ctypes.POINTER(ctypes.c_double)),
         ("n_ir_edges", ctypes.c_int), ("ir_edges_mm", ctypes.c_double * MAX_IR_EDGES),
         ("ir_counts", ctypes.c_double * (MAX_IR_EDGES + 1)),
         ("ir_range_mm", ctypes.c_double), ("ir_max", ctypes.c_double), ("ir_dark_levels", ctypes.c_double),
@@ -168,8 +169,10 @@ def _sensor_offset_mm(world) -> float:
 
 def run_episodes(lib, world, genomes: np.ndarray, genome: np.ndarray, keys: np.ndarray, qpos0: np.ndarray,
                  max_steps: int, goal_radius_mm: float, noisy: bool, threads: int, trajectory: bool,
-                 rays: str = "skip"):
-    """(steps (n,), final x, y in m (n, 2), the robot's pose qpos per step (n, max_steps + 1, pose_nq) or None,
+                 rays: str = "skip", job_lamps: np.ndarray | None = None):
+    """job_lamps: (n, nlamp, 2) each job's own lamps in mm, the goal first (khepmj.sensors.job_lamps),
+    or None for the world's. Returns (steps (n,), final x, y in m (n, 2), the robot's pose qpos per step
+    (n, max_steps + 1, pose_nq) or None,
     unstable (n,) bool: MuJoCo reset the simulation)."""
     n = len(genome)
     obstacles = world.ray_obstacles() if rays == "skip" else None
@@ -183,6 +186,7 @@ def run_episodes(lib, world, genomes: np.ndarray, genome: np.ndarray, keys: np.n
                   key=np.ascontiguousarray(keys, dtype=np.uint64),
                   qpos0=np.ascontiguousarray(qpos0, dtype=np.float64),
                   lamps=np.ascontiguousarray(world.lamps_mm, dtype=np.float64),
+                  job_lamps=None if job_lamps is None else np.ascontiguousarray(job_lamps, dtype=np.float64),
                   boxes=np.ascontiguousarray(boxes, dtype=np.float64),
                   discs=np.ascontiguousarray(discs, dtype=np.float64),
                   planes=np.ascontiguousarray(planes, dtype=np.float64))
@@ -211,6 +215,11 @@ def run_episodes(lib, world, genomes: np.ndarray, genome: np.ndarray, keys: np.n
     e.sensor_angle[:] = [float(v) for v in world.sensor_angle]
     e.lamps_mm = _ptr(arrays["lamps"], ctypes.c_double)
     e.goal_mm[:] = [float(v) for v in world.goal_mm]
+    if job_lamps is not None:
+        if arrays["job_lamps"].shape != (n, len(world.lamps_mm), 2):
+            raise RuntimeError(f"job lamps of shape {arrays['job_lamps'].shape}: "
+                               f"expected ({n}, {len(world.lamps_mm)}, 2)")
+        e.job_lamps_mm = _ptr(arrays["job_lamps"], ctypes.c_double)
     e.n_ir_edges = len(sensors.IR_EDGES_MM)
     e.ir_edges_mm[:e.n_ir_edges] = sensors.IR_EDGES_MM.tolist()
     e.ir_counts[:e.n_ir_edges + 1] = sensors.IR_COUNTS.tolist()

@@ -75,8 +75,10 @@ def sensor_poses(x_mm, y_mm, heading, sensor_pos_mm, sensor_angle):
 
 
 def light_readings(sensor_xy, sensor_dir, lamps_mm, u, visible=None) -> np.ndarray:
-    """Ambient light (B, 8); lamps_mm (L, 2); visible: optional (B, 8, L) occlusion mask."""
-    delta = lamps_mm[None, None, :, :] - sensor_xy[:, :, None, :]
+    """Ambient light (B, 8); lamps_mm (L, 2), or (B, L, 2) for each robot's own lamps;
+    visible: optional (B, 8, L) occlusion mask."""
+    lamps = lamps_mm[None, None, :, :] if lamps_mm.ndim == 2 else lamps_mm[:, None, :, :]
+    delta = lamps - sensor_xy[:, :, None, :]
     d = np.hypot(delta[..., 0], delta[..., 1])
     angle = np.arctan2(delta[..., 1], delta[..., 0]) - sensor_dir[:, :, None]
     angle = (angle + np.pi) % (2 * np.pi) - np.pi
@@ -90,21 +92,33 @@ def light_readings(sensor_xy, sensor_dir, lamps_mm, u, visible=None) -> np.ndarr
     return light * (0.95 + 0.1 * u)
 
 
-def read(state_ir_m, x_mm, y_mm, heading, world, keys, step, occlusion=False, noisy=True):
-    """All 16 readings for a batch: (ir (B, 8), light (B, 8), motor uniforms (B, 2) or None)."""
+def job_lamps(world, goals_mm: np.ndarray) -> np.ndarray:
+    """Each job's lamps (B, L, 2): the world's, with the goal lamp (the first) at the job's goal."""
+    lamps = np.repeat(world.lamps_mm[None], len(goals_mm), axis=0)
+    lamps[:, 0] = goals_mm
+    return lamps
+
+
+def read(state_ir_m, x_mm, y_mm, heading, world, keys, step, occlusion=False, noisy=True, lamps_mm=None):
+    """All 16 readings for a batch: (ir (B, 8), light (B, 8), motor uniforms (B, 2) or None).
+
+    lamps_mm: (B, L, 2) each robot's own lamps (job_lamps), or None for the world's."""
     u = noise.uniform(keys, step) if noisy else None
     ir = ir_counts(state_ir_m * 1000.0, None if u is None else u[:, noise.IR_CHANNELS])
     light = np.full(ir.shape, LIGHT_DARK)
+    lamps = world.lamps_mm[None] if lamps_mm is None else lamps_mm
     # most robots are far from every lamp most of the time: only the near ones need the geometry
-    gap = np.hypot(x_mm[:, None] - world.lamps_mm[None, :, 0], y_mm[:, None] - world.lamps_mm[None, :, 1])
+    gap = np.hypot(x_mm[:, None] - lamps[:, :, 0], y_mm[:, None] - lamps[:, :, 1])
     near = np.nonzero((gap < LIGHT_RANGE_MM + SENSOR_REACH_MM).any(axis=1))[0]
     if len(near):
         xy, direction = sensor_poses(x_mm[near], y_mm[near], heading[near], world.sensor_pos_mm,
                                      world.sensor_angle)
+        near_lamps = world.lamps_mm if lamps_mm is None else lamps_mm[near]
         visible = None
         if occlusion:
-            visible = ~world.footprints.segment_blocked(xy[:, :, None, :], world.lamps_mm[None, None])
-        light[near] = light_readings(xy, direction, world.lamps_mm, None, visible)
+            to = near_lamps[None, None] if lamps_mm is None else near_lamps[:, None]
+            visible = ~world.footprints.segment_blocked(xy[:, :, None, :], to)
+        light[near] = light_readings(xy, direction, near_lamps, None, visible)
     if u is not None:
         light = light * (0.95 + 0.1 * u[:, noise.LIGHT_CHANNELS])
     return ir, light, None if u is None else u[:, noise.MOTOR_CHANNELS]

@@ -32,33 +32,61 @@ MAX_JUMP_M = 0.1  # no control step moves the robot 100 mm: a larger jump is MuJ
 
 @dataclass
 class Jobs:
-    """Evaluation jobs: (genome index, start x mm, start y mm, heading rad, noise seed) each."""
+    """Evaluation jobs: (genome index, start x mm, start y mm, heading rad, noise seed) each, and
+    optionally the job's own goal lamp (goal x mm, goal y mm; None: the world's `lamp` site for
+    every job) and the arena it runs in (an index into a run's list of worlds, khepmj.layouts;
+    None: the first). The goal lamp replaces the world's `lamp` in the light readings, the goal
+    test and the fitness; the arena's other lamps keep shining where they stand."""
 
     genome: np.ndarray
     x_mm: np.ndarray
     y_mm: np.ndarray
     heading: np.ndarray
     noise_seed: np.ndarray
+    goal_x_mm: np.ndarray | None = None
+    goal_y_mm: np.ndarray | None = None
+    arena: np.ndarray | None = None
 
     @classmethod
-    def make(cls, genome, x_mm, y_mm, heading, noise_seed) -> "Jobs":
-        arrays = np.broadcast_arrays(genome, x_mm, y_mm, heading, noise_seed)
-        return cls(arrays[0].astype(np.int64).ravel(), *(a.astype(float).ravel() for a in arrays[1:4]),
+    def make(cls, genome, x_mm, y_mm, heading, noise_seed, goal_x_mm=None, goal_y_mm=None,
+             arena=None) -> "Jobs":
+        if (goal_x_mm is None) != (goal_y_mm is None):
+            raise KhepmjError("a job's goal needs both goal_x_mm and goal_y_mm (or neither)")
+        extra = [v for v in (goal_x_mm, goal_y_mm, arena) if v is not None]
+        arrays = np.broadcast_arrays(genome, x_mm, y_mm, heading, noise_seed, *extra)
+        jobs = cls(arrays[0].astype(np.int64).ravel(), *(a.astype(float).ravel() for a in arrays[1:4]),
                    arrays[4].astype(np.uint64).ravel())
+        rest = iter(arrays[5:])
+        if goal_x_mm is not None:
+            jobs.goal_x_mm, jobs.goal_y_mm = (next(rest).astype(float).ravel() for _ in range(2))
+        if arena is not None:
+            jobs.arena = next(rest).astype(np.int64).ravel()
+        return jobs
 
     def __len__(self) -> int:
         return len(self.genome)
 
     def take(self, index) -> "Jobs":
-        return Jobs(*(a[index] for a in self.astuple()))
+        return Jobs(*(None if a is None else a[index] for a in self.astuple()))
 
     def astuple(self):
-        return (self.genome, self.x_mm, self.y_mm, self.heading, self.noise_seed)
+        return (self.genome, self.x_mm, self.y_mm, self.heading, self.noise_seed, self.goal_x_mm,
+                self.goal_y_mm, self.arena)
+
+    def goals(self, world: World) -> np.ndarray:
+        """(n, 2) goal lamp positions in mm: each job's own, else the world's lamp."""
+        if self.goal_x_mm is None:
+            return np.broadcast_to(world.goal_mm, (len(self), 2))
+        return np.stack([self.goal_x_mm, self.goal_y_mm], -1)
 
     @staticmethod
     def concatenate(parts) -> "Jobs":
         parts = list(parts)
-        return Jobs(*(np.concatenate(c) for c in zip(*(p.astuple() for p in parts))))
+        columns = list(zip(*(p.astuple() for p in parts)))
+        for k in range(5, 8):  # the optional columns: all parts carry them, or none does
+            if any(c is None for c in columns[k]) and not all(c is None for c in columns[k]):
+                raise KhepmjError("jobs with and without their own goal or arena cannot be joined")
+        return Jobs(*(None if c[0] is None else np.concatenate(c) for c in columns))
 
 
 @dataclass
@@ -194,6 +222,11 @@ class BatchSimulator:
         if not free.all():
             i = int(np.argmin(free))
             self.world.check_start(jobs.x_mm[i], jobs.y_mm[i])
+        if jobs.arena is not None and len(jobs) and (jobs.arena != 0).any():
+            raise KhepmjError("jobs of several arenas run on khepmj.layouts.LayoutSimulator, one world each")
+        if jobs.goal_x_mm is not None:
+            for goal in np.unique(jobs.goals(self.world), axis=0):
+                self.world.check_goal(goal, "a job's lamp", self.goal_radius_mm)
 
     def evaluate(self, genomes, jobs: Jobs, trajectory: bool = False) -> Outcomes:
         genomes = controller.check_genomes(genomes)
@@ -220,14 +253,17 @@ class BatchSimulator:
             return out
         m, q = self.world.model, self.world.qpos_offset
         qpos0 = self.world.initial_states(jobs.x_mm, jobs.y_mm, jobs.heading)[:, q:q + m.nq]
+        lamps = None if jobs.goal_x_mm is None else sensors.job_lamps(self.world, jobs.goals(self.world))
         try:
             steps, final_m, paths, unstable = native_lib.run_episodes(
                 self._native, self.world, genomes, jobs.genome, noise.job_keys(jobs.noise_seed), qpos0,
-                self.max_steps, self.goal_radius_mm, self.noise, self.threads, trajectory, self.native_rays)
+                self.max_steps, self.goal_radius_mm, self.noise, self.threads, trajectory, self.native_rays,
+                job_lamps=lamps)
         except RuntimeError as exc:
             raise KhepmjError(str(exc)) from None
         # distances and headings in numpy, exactly as the numpy loop computes them
-        out.final_distance_mm[:] = distance_to(self.world.goal_mm, final_m[:, 0] * 1000.0, final_m[:, 1] * 1000.0)
+        goal = self.world.goal_mm if lamps is None else lamps[:, 0].T
+        out.final_distance_mm[:] = distance_to(goal, final_m[:, 0] * 1000.0, final_m[:, 1] * 1000.0)
         out.steps[:] = steps
         out.unstable[:] = unstable
         out.reached[:] = (out.final_distance_mm < self.goal_radius_mm) & ~unstable
@@ -283,6 +319,9 @@ class LockstepBatch:
         self.index = np.arange(len(jobs))
         self.w_in, self.w_out = w_in, w_out
         self.keys = noise.job_keys(jobs.noise_seed)
+        # each job's own lamps (A, L, 2) and goal (2, A), or None: the world's for every job
+        self.lamps = None if jobs.goal_x_mm is None else sensors.job_lamps(self.world, jobs.goals(self.world))
+        self.goal = self.world.goal_mm if self.lamps is None else self.lamps[:, 0].T
         self._physics = mj_batch.Batch(m, nsim=len(jobs), nthread=1)
         self._qpos, self._qvel = self._physics.bind("qpos"), self._physics.bind("qvel")
         self._ctrl, self._sensordata = self._physics.bind("ctrl"), self._physics.bind("sensordata")
@@ -315,7 +354,7 @@ class LockstepBatch:
         return np.stack([self.x, self.y, self.heading], -1)
 
     def distance(self):
-        return distance_to(self.world.goal_mm, self.x, self.y)
+        return distance_to(self.goal, self.x, self.y)
 
     def finished(self, step, goal_radius, max_steps):
         self.dist = self.distance()
@@ -336,13 +375,16 @@ class LockstepBatch:
             return False
         for name in ("index", "_ids", "w_in", "w_out", "keys", "ranges", "x", "y", "heading", "unstable"):
             setattr(self, name, getattr(self, name)[keep])
+        if self.lamps is not None:
+            self.lamps = self.lamps[keep]
+            self.goal = self.lamps[:, 0].T
         return True
 
     def readings(self, step):
         """IR counts (A, 8), light readings (A, 8), motor-noise uniforms (A, 2) or None."""
         steps = np.full(len(self.index), step, dtype=np.int64)
         return sensors.read(self.ranges, self.x, self.y, self.heading, self.world,
-                            self.keys, steps, self.sim.occlusion, self.sim.noise)
+                            self.keys, steps, self.sim.occlusion, self.sim.noise, self.lamps)
 
     def advance(self, step):
         ir, light, motor_u = self.readings(step)
@@ -370,4 +412,5 @@ def blew_up(before, after) -> np.ndarray:
 
 
 def distance_to(goal_mm, x_mm, y_mm) -> np.ndarray:
+    """Distance (mm) from each point to the goal: one (2,), or one per point (2, n)."""
     return np.hypot(x_mm - goal_mm[0], y_mm - goal_mm[1])
