@@ -7,6 +7,7 @@ lives in khepmj.ray_backend so that `local` needs no Ray installed.
 
 import numpy as np
 
+from khepmj import layouts
 from khepmj.errors import KhepmjError
 from khepmj.simulator import Jobs, Outcomes, SimulatorSettings
 from khepmj.world import World
@@ -17,12 +18,12 @@ BACKENDS = ("local", "ray")
 
 
 class LocalBackend:
-    """One BatchSimulator in this process, on `threads` cores."""
+    """One BatchSimulator in this process, on `threads` cores (one per arena: khepmj.layouts)."""
 
     name = "local"
 
-    def __init__(self, settings: SimulatorSettings, threads: int | None = None, world: World | None = None):
-        self.simulator = settings.build(threads, world)
+    def __init__(self, settings: SimulatorSettings, threads: int | None = None, world=None):
+        self.simulator = layouts.build(settings, threads, world)
 
     def evaluate(self, genomes: np.ndarray, jobs: Jobs) -> Outcomes:
         return self.simulator.evaluate(genomes, jobs)
@@ -32,7 +33,7 @@ class LocalBackend:
 
 
 def make_backend(name: str, settings: SimulatorSettings, threads: int | None = None,
-                 ray_address: str | None = None, world: World | None = None, ray_actors: int | None = None):
+                 ray_address: str | None = None, world: World | list | None = None, ray_actors: int | None = None):
     """The backend called `name` ('local' or 'ray')."""
     if name == "local":
         return LocalBackend(settings, threads, world)

@@ -37,6 +37,7 @@ from khepmj.config import Config
 from khepmj.controller import GENOME_LENGTH
 from khepmj.fitness import fitness
 from khepmj.noise import derive_seed
+from khepmj.patterns import PatternSpace
 from khepmj.simulator import Jobs
 from khepmj.world import World
 
@@ -71,7 +72,7 @@ class State:
     robots: np.ndarray         # (n, 323) genomes
     robot_score: np.ndarray    # (n,) last selection score carried by survivors; -inf for new ones
     history: np.ndarray        # (n, W) per-generation fitness, newest last, NaN where none
-    patterns: np.ndarray       # (m, 3) x mm, y mm, heading rad
+    patterns: np.ndarray       # (m, 3) x mm, y mm, heading rad; more genes with any_goal or arenas (khepmj.patterns)
     pattern_score: np.ndarray  # (m,)
     best: np.ndarray           # (323,) the best robot of the last generation
     best_fitness: float
@@ -96,38 +97,39 @@ class Generation:
     """What one generation produced: its log row and the patterns it evaluated."""
 
     row: dict
-    patterns: np.ndarray        # (m, 3) the evaluated patterns
+    patterns: np.ndarray        # (m, 3 or more) the evaluated patterns
     difficulty_sum: np.ndarray  # (m,)
 
 
-def initial_state(cfg: Config, world: World) -> State:
+def initial_state(cfg: Config, world) -> State:
+    """Generation 0; world: the run's World, or its list of worlds (one per arena)."""
     rng = np.random.default_rng(np.random.SeedSequence([cfg.seed, 0xC0E]))
     n, m = cfg.robots.population, cfg.patterns.population
     robots = rng.normal(0.0, cfg.robots.init_sigma, (n, GENOME_LENGTH))
-    patterns = random_patterns(world, rng, m)
+    space = PatternSpace.of(cfg, world)
+    patterns = space.random(rng, m)
     return State(0, robots, np.full(n, -np.inf), np.full((n, cfg.coevolution.inter_generation_window), np.nan),
-                 patterns, np.full(m, -np.inf), robots[0].copy(), -np.inf, np.zeros((0, GENOME_LENGTH)))
+                 patterns, np.full(m, -np.inf), robots[0].copy(), -np.inf, np.zeros((0, GENOME_LENGTH)),
+                 archive=np.zeros((0, space.width)))
 
 
 def random_patterns(world: World, rng: np.random.Generator, m: int) -> np.ndarray:
-    xy = world.sample_free(rng, m)
-    return np.column_stack([xy, rng.uniform(-np.pi, np.pi, m)])
+    return PatternSpace(world).random(rng, m)
 
 
 def repair(world: World, patterns: np.ndarray) -> np.ndarray:
     """Headings wrapped to [-pi, pi); a pattern still in an obstacle or outside (the GA breeds
     such children again, up to 100 times) moves to the nearest free position."""
-    out = patterns.copy()
-    out[:, 2] = (out[:, 2] + np.pi) % (2 * np.pi) - np.pi
-    bad = ~world.is_free(out[:, 0], out[:, 1])
-    for i in np.nonzero(bad)[0]:
-        out[i, :2] = world.nearest_free(*out[i, :2])
-    return out
+    return PatternSpace(world, any_goal=patterns.shape[1] >= 5).repair(patterns)
 
 
-def sharing_counts(positions: np.ndarray, radius_mm: float) -> np.ndarray:
-    """N_p: how many patterns lie closer than radius to each (itself included)."""
-    d = np.hypot(*(positions[:, None, :2] - positions[None, :, :2]).transpose(2, 0, 1))
+def sharing_counts(positions: np.ndarray, radius_mm: float, distances=None) -> np.ndarray:
+    """N_p: how many patterns lie closer than radius to each (itself included); distances(patterns)
+    -> (m, m) mm (default: between the starts; khepmj.patterns.PatternSpace.distances)."""
+    if distances is None:
+        d = np.hypot(*(positions[:, None, :2] - positions[None, :, :2]).transpose(2, 0, 1))
+    else:
+        d = distances(positions)
     return (d < radius_mm).sum(axis=1)
 
 
@@ -162,13 +164,19 @@ def spread_mm(positions: np.ndarray) -> float:
 
 def _jobs(cfg: Config, generation: int, phase: int, robots: np.ndarray, patterns: np.ndarray,
           repeats: int) -> Jobs:
-    """Robot x pattern x repeat jobs, robot-major; noise keyed by (seed, generation, phase, position)."""
+    """Robot x pattern x repeat jobs, robot-major; noise keyed by (seed, generation, phase, position).
+    A pattern's lamp and arena (khepmj.patterns) become the job's goal and arena."""
     r, p, k = np.meshgrid(robots, np.arange(len(patterns)), np.arange(repeats), indexing="ij")
     r, p, k = r.ravel(), p.ravel(), k.ravel()
     base = np.uint64(derive_seed(cfg.seed, generation, phase))
     linear = (r * len(patterns) + p) * repeats + k
     seeds = base + linear.astype(np.uint64) * np.uint64(0x9E3779B97F4A7C15)
-    return Jobs.make(r, patterns[p, 0], patterns[p, 1], patterns[p, 2], seeds)
+    extra = {}
+    if cfg.patterns.any_goal:
+        extra = {"goal_x_mm": patterns[p, 3], "goal_y_mm": patterns[p, 4]}
+    if len(cfg.arenas) > 1:
+        extra["arena"] = np.rint(patterns[p, -1]).astype(np.int64)
+    return Jobs.make(r, patterns[p, 0], patterns[p, 1], patterns[p, 2], seeds, **extra)
 
 
 def _top(scores: np.ndarray, k: int) -> np.ndarray:
@@ -178,16 +186,19 @@ def _top(scores: np.ndarray, k: int) -> np.ndarray:
 class Evolution:
     """Runs generations of one method; `evaluate(genomes, jobs) -> Outcomes` is the backend."""
 
-    def __init__(self, cfg: Config, world: World, evaluate: Callable):
+    def __init__(self, cfg: Config, world, evaluate: Callable):
         self.cfg = cfg
-        self.world = world
+        # one World, or a list (one per arena of cfg.arenas)
+        self.space = PatternSpace.of(cfg, world) if world is not None else None
+        self.worlds = self.space.worlds if world is not None else []
+        self.world = self.worlds[0] if world is not None else None
         self.evaluate = evaluate
         r, p = cfg.robots, cfg.patterns
         self.robot_ops = ga.Operators(r.selection_rate, r.crossover_rate, r.mutation_rate,
                                       r.mutation_sigma, r.elitism)
-        self.pattern_ops = ga.Operators(p.selection_rate, p.crossover_rate, p.mutation_rate,
-                                        np.array([p.mutation_sigma_mm, p.mutation_sigma_mm,
-                                                  p.mutation_sigma_heading]), p.elitism)
+        sigma = (self.space.sigma(p.mutation_sigma_mm, p.mutation_sigma_heading) if self.space is not None
+                 else np.array([p.mutation_sigma_mm, p.mutation_sigma_mm, p.mutation_sigma_heading]))
+        self.pattern_ops = ga.Operators(p.selection_rate, p.crossover_rate, p.mutation_rate, sigma, p.elitism)
         self.f_max = f_max(cfg.evaluation.max_steps)
 
     def step(self, state: State) -> tuple[State, Generation]:
@@ -206,10 +217,17 @@ class Evolution:
     def _ga_generation(self, state: State, rng) -> tuple[State, Generation]:
         co = self.cfg.coevolution
         if co.scheme == "ga_fixed":
-            self.world.check_start(co.fixed_start[0], co.fixed_start[1], "coevolution.fixed_start")
+            for world in self.worlds:
+                world.check_start(co.fixed_start[0], co.fixed_start[1], "coevolution.fixed_start")
             start = np.array([co.fixed_start], dtype=float)
+            if self.space.width > 3:  # the start stays; the arena and the lamp are drawn each generation
+                start = self.space.random(rng, 1)
+                start[0, :3] = co.fixed_start
+                if self.space.any_goal:
+                    world = self.worlds[int(self.space.arena_of(start)[0])]
+                    start[0, 3:5] = self.space.random_lamp(world, rng, start[0, :2])
         else:
-            start = random_patterns(self.world, rng, 1)
+            start = self.space.random(rng, 1)
         n = len(state.robots)
         jobs = _jobs(self.cfg, state.generation, 2, np.arange(n), start, 1)
         out = self.evaluate(state.robots, jobs)
@@ -236,7 +254,8 @@ class Evolution:
         out1 = self.evaluate(evaluating, jobs1)
         f1 = out1.fitness.reshape(len(evaluators), m)
         difficulty_sum = np.nansum(f1, axis=0)
-        counts = sharing_counts(state.patterns, co.sharing_radius_mm) if co.sharing else np.ones(m)
+        counts = (sharing_counts(state.patterns, co.sharing_radius_mm, self.space.distances) if co.sharing
+                  else np.ones(m))
         shared = shared_difficulty(f1, counts, self.f_max)
         defeated1 = hall_of_fame.defeats(out1.reached, out1.unstable).reshape(len(evaluators), m)
         if co.sharing and co.pattern_sharing == "competitive":
@@ -244,8 +263,9 @@ class Evolution:
         evaluated = state.patterns
         # 2. patterns evolve; a child bred into an obstacle is bred again (repair would pile them on walls)
         new_patterns, origin = ga.next_generation(state.patterns, shared, self.pattern_ops, rng,
-                                                  accept=lambda c: bool(self.world.is_free(c[0], c[1])))
-        new_patterns = repair(self.world, new_patterns)
+                                                  accept=self.space.is_free)
+        new_patterns = self.space.mutate_arena(new_patterns, origin, cfg.patterns.mutation_rate, rng)
+        new_patterns = self.space.repair(new_patterns)
         pattern_score = np.where(origin >= 0, shared[np.maximum(origin, 0)], -np.inf)
         # 3. robots evaluated by all (new) patterns, or by the top k of the patterns just
         # evaluated (with elitism, the survivors that head the new population), each

@@ -62,6 +62,9 @@ class Patterns:
     mutation_sigma_mm: float = field(default=150.0, metadata=_rng(0))
     mutation_sigma_heading: float = field(default=0.5, metadata=_rng(0))
     elitism: bool = True
+    # not in the paper (issue 16): a pattern also carries the goal lamp (lamp x mm, lamp y mm), drawn
+    # over free space and evolved with the start, so that robots learn to find a lamp anywhere
+    any_goal: bool = False
 
 
 @dataclass
@@ -107,6 +110,8 @@ class Config:
     seed: int = field(default=0, metadata=_rng(0))
     generations: int = field(default=100, metadata=_rng(1))
     arena: str = "paper"
+    # several layouts in one run (issue 16): every pattern picks one of them; [] for `arena` alone
+    arenas: list = field(default_factory=list, metadata={"items": str})
     world: World = field(default_factory=World)
     evaluation: Evaluation = field(default_factory=Evaluation)
     robots: Robots = field(default_factory=Robots)
@@ -262,11 +267,12 @@ def _value(f, value, source, name):
     base = [t for t in allowed if t is not type(None)][0]
     ok = _is(value, base)
     if not ok:
-        raise KhepmjError(f"{source}: '{name}' must be {_describe(base)}, got {value!r}")
+        what = "a list of arena files (names or paths)" if "items" in f.metadata else _describe(base)
+        raise KhepmjError(f"{source}: '{name}' must be {what}, got {value!r}")
     if base is float:
         value = float(value)
     if base is list:
-        value = _start(value, source, name)
+        value = _names(value, source, name) if "items" in f.metadata else _start(value, source, name)
     meta = f.metadata
     if "choices" in meta and value not in meta["choices"]:
         raise KhepmjError(f"{source}: '{name}' = {value!r} is not one of {', '.join(map(str, meta['choices']))}")
@@ -293,6 +299,12 @@ def _is(value, base) -> bool:
 def _describe(base) -> str:
     return {bool: "true or false", int: "an integer", float: "a number", str: "a string",
             list: "a list [x mm, y mm, heading rad]"}[base]
+
+
+def _names(value, source, name):
+    if not all(isinstance(v, str) and v for v in value):
+        raise KhepmjError(f"{source}: '{name}' must be a list of arena files (names or paths), got {value!r}")
+    return list(value)
 
 
 def _start(value, source, name):

@@ -29,12 +29,27 @@ def plan_bounds_mm(world: World) -> tuple[np.ndarray, np.ndarray]:
 
 
 def grid_figure(world: World, result: dict, paths: list) -> Figure:
-    """Start points coloured by success count (result from protocol.success_rate), paths on top."""
+    """Start points coloured by success count (result from protocol.success_rate), paths on top.
+
+    A result of protocol.lamp_success_rate (several lamps) colours each start by its successes over
+    all lamps (the starts of the first lamp's test drawn; the others differ only near their lamps)
+    and draws the lamps tested, numbered, with each one's rate."""
     figure = Figure(figsize=(6.4, 5.6), dpi=100)
     ax = figure.add_subplot()
-    draw_arena(ax, world)
-    points = np.asarray(result["points"])
-    counts = np.asarray(result["per_point"])
+    lamps = result.get("lamps")
+    draw_arena(ax, world, goal=lamps is None)
+    if lamps is not None:
+        points = np.asarray(lamps[0]["points"])
+        counts = np.sum([lamp["per_point"] for lamp in lamps], axis=0)
+        result = dict(result, trials=result["trials"] * len(lamps))
+        for j, lamp in enumerate(lamps):
+            ax.plot(*lamp["lamp_mm"], "*", color="gold", ms=15, mec="darkgoldenrod", zorder=5)
+            ax.annotate(f"{j}: {100 * lamp['success_rate']:.0f} %", lamp["lamp_mm"], xytext=(6, 5),
+                        textcoords="offset points", fontsize=7, zorder=6,
+                        bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
+    else:
+        points = np.asarray(result["points"])
+        counts = np.asarray(result["per_point"])
     for p in paths:
         ax.plot(p[:, 0], p[:, 1], color="tab:blue", lw=1.2, alpha=0.8, zorder=2)
         ax.plot(*p[-1, :2], "o", color="tab:blue", ms=3, zorder=2)
@@ -45,9 +60,10 @@ def grid_figure(world: World, result: dict, paths: list) -> Figure:
               scale_units="xy", scale=1 / 35, width=0.003, color="black", zorder=4)
     ticks = np.arange(result["trials"] + 1) if result["trials"] <= 10 else None
     bar = figure.colorbar(dots, ax=ax, shrink=0.85, ticks=ticks)
-    bar.set_label(f"goals reached out of {result['trials']} trials")
+    bar.set_label(f"goals reached out of {result['trials']} trials" + (" (all lamps)" if lamps else ""))
+    tested = f"{len(lamps)} lamps x {result['trials'] // len(lamps)} trials" if lamps else f"{result['trials']} trials"
     ax.set_title(f"{world.arena_path.name}: success rate {100 * result['success_rate']:.1f} % "
-                 f"({result['trials']} trials x {len(points)} starts)", fontsize=10)
+                 f"({tested} x {len(points)} starts)", fontsize=10)
     return figure
 
 
@@ -55,8 +71,9 @@ def save_png(figure: Figure, path: Path) -> None:
     FigureCanvasAgg(figure).print_png(str(path))
 
 
-def draw_arena(ax, world: World) -> None:
-    """Obstacles, walls and lamps (with their 250 mm light range) from above, in mm."""
+def draw_arena(ax, world: World, goal: bool = True) -> None:
+    """Obstacles, walls and lamps (with their 250 mm light range) from above, in mm; goal False
+    leaves out the arena's goal lamp (a picture of other lamps draws its own)."""
     fp = world.footprints
     for centre, half, yaw in zip(fp.box_centre, fp.box_half, fp.box_yaw):
         corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * half
@@ -65,6 +82,8 @@ def draw_arena(ax, world: World) -> None:
     for centre, radius in zip(fp.disc_centre, fp.disc_radius):
         ax.add_patch(Circle(centre, radius, color=OBSTACLE_COLOUR, zorder=1))
     for k, lamp in enumerate(world.lamps_mm):
+        if k == 0 and not goal:
+            continue
         ax.add_patch(Circle(lamp, LIGHT_RANGE_MM, fill=False, ls="--", color="goldenrod", lw=1, zorder=1))
         ax.plot(*lamp, "*", color="gold" if k == 0 else "khaki", ms=16, mec="darkgoldenrod", zorder=4)
     lo, hi = plan_bounds_mm(world)

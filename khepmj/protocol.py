@@ -11,6 +11,10 @@ free space; a layout where they cannot keep MIN_SEPARATION_MM is refused. Headin
 follow the golden angle (point k faces k * 137.5 degrees), so every direction is tested
 and the set is the same for every controller. Trial t of point k uses the noise seed
 derived from (seed, t, k).
+
+Any goal (issue 16): `lamp_positions` spreads N lamps over an arena's free space, the arena's
+own lamp first (farthest-point order over the free cells: fixed by the arena alone), and
+`lamp_success_rate` runs the test for each of them, the test starts placed for that lamp.
 """
 
 import numpy as np
@@ -26,17 +30,19 @@ GOAL_MARGIN_MM = 50.0     # beyond the goal radius: at least 10 forward steps to
 MIN_SEPARATION_MM = 10.0  # two forward steps: no two test starts closer
 
 
-def test_points(world: World, goal_radius_mm: float = GOAL_RADIUS_MM) -> np.ndarray:
-    """The 100 test start points (100, 3): x mm, y mm, heading rad."""
+def test_points(world: World, goal_radius_mm: float = GOAL_RADIUS_MM, goal_mm=None) -> np.ndarray:
+    """The 100 test start points (100, 3): x mm, y mm, heading rad (for the lamp at goal_mm:
+    default the world's)."""
+    goal = world.goal_mm if goal_mm is None else np.asarray(goal_mm, dtype=float)
     xs, ys = np.meshgrid(GRID, GRID)
     grid = np.stack([xs.ravel(), ys.ravel()], -1)
     reach = goal_radius_mm + GOAL_MARGIN_MM
     cells = world.free_cells()
-    cells = cells[np.hypot(*(cells - world.goal_mm).T) >= reach]
+    cells = cells[np.hypot(*(cells - goal).T) >= reach]
     if len(cells) == 0:
         raise KhepmjError(f"arena file {world.arena_path}: no free start lies {reach:g} mm or more from the lamp, "
                           "so there are no test start points")
-    valid = world.is_free(grid[:, 0], grid[:, 1]) & (np.hypot(*(grid - world.goal_mm).T) >= reach)
+    valid = world.is_free(grid[:, 0], grid[:, 1]) & (np.hypot(*(grid - goal).T) >= reach)
     pts = np.where(valid[:, None], grid, np.nan)
     for k in np.nonzero(~valid)[0]:
         near = cells[(np.abs(cells - grid[k]) <= 50.0).all(axis=1)]
@@ -64,12 +70,51 @@ def _gap(cells: np.ndarray, pts: np.ndarray) -> np.ndarray:
 
 
 def test_jobs(world: World, trials: int, seed: int = 0, genome: int = 0,
-              goal_radius_mm: float = GOAL_RADIUS_MM) -> Jobs:
-    """Jobs for `trials` runs of one genome from every test point, trial-major."""
-    pts = test_points(world, goal_radius_mm)
+              goal_radius_mm: float = GOAL_RADIUS_MM, goal_mm=None, lamp: int = 0) -> Jobs:
+    """Jobs for `trials` runs of one genome from every test point, trial-major. goal_mm: the jobs'
+    own lamp (lamp: its index among lamp_positions, which keys the noise; lamp 0's is the plain test's)."""
+    pts = test_points(world, goal_radius_mm, goal_mm)
     t, k = np.divmod(np.arange(trials * len(pts)), len(pts))
-    seeds = [derive_seed(seed, 7_001, ti, ki) for ti, ki in zip(t, k)]
-    return Jobs.make(genome, pts[k, 0], pts[k, 1], pts[k, 2], np.array(seeds, dtype=np.uint64))
+    keys = (lambda ti, ki: (seed, 7_001, ti, ki)) if lamp == 0 else (lambda ti, ki: (seed, 7_001, ti, ki, lamp))
+    seeds = np.array([derive_seed(*keys(ti, ki)) for ti, ki in zip(t, k)], dtype=np.uint64)
+    if goal_mm is None:
+        return Jobs.make(genome, pts[k, 0], pts[k, 1], pts[k, 2], seeds)
+    return Jobs.make(genome, pts[k, 0], pts[k, 1], pts[k, 2], seeds, float(goal_mm[0]), float(goal_mm[1]))
+
+
+def lamp_positions(world: World, n: int, goal_radius_mm: float = GOAL_RADIUS_MM) -> np.ndarray:
+    """n lamp positions (n, 2) mm spread over free space: the arena's lamp, then each free cell
+    farthest from those already chosen and from the walls and obstacles (ties by cell order), a
+    wall counting as the mirror image of a lamp (twice the cell's clearance), so that the lamps
+    spread evenly over the room instead of into its corners. Each one is a lamp the robot can
+    reach (World.check_goal), with its own 100 test starts (test_points)."""
+    if not isinstance(n, int | np.integer) or n < 1:
+        raise KhepmjError(f"--lamps {n}: give 1 or more lamp positions")
+    cells = world.free_cells()
+    chosen = [np.asarray(world.goal_mm, dtype=float)]
+    gap = np.minimum(np.hypot(*(cells - chosen[0]).T), 2.0 * world.clearance_mm(cells[:, 0], cells[:, 1]))
+    while len(chosen) < n:
+        pick = cells[int(np.argmax(gap))]
+        chosen.append(pick)
+        gap = np.minimum(gap, np.hypot(*(cells - pick).T))
+    for lamp in chosen:
+        world.check_goal(lamp, "a test lamp", goal_radius_mm)
+    return np.array(chosen)
+
+
+def lamp_success_rate(genome, world: World, lamps: int, trials: int = 10, seed: int = 0, evaluate=None,
+                      goal_radius_mm: float = GOAL_RADIUS_MM) -> dict:
+    """The test for each of `lamps` lamp positions (lamp_positions), in one batch: the overall rate
+    and, per lamp, its position, rate and per-start-point success counts."""
+    positions = lamp_positions(world, lamps, goal_radius_mm)
+    parts = [test_jobs(world, trials, seed, goal_radius_mm=goal_radius_mm, goal_mm=p, lamp=j)
+             for j, p in enumerate(positions)]
+    out = evaluate(np.atleast_2d(genome), Jobs.concatenate(parts))
+    reached = out.reached.reshape(len(positions), trials, -1)
+    per_lamp = [{"lamp_mm": p.tolist(), "success_rate": float(r.mean()),
+                 "per_point": r.sum(axis=0).astype(int).tolist(),
+                 "points": test_points(world, goal_radius_mm, p).tolist()} for p, r in zip(positions, reached)]
+    return {"success_rate": float(reached.mean()), "trials": int(trials), "lamps": per_lamp}
 
 
 def success_rate(genome, world: World | None = None, trials: int = 10, seed: int = 0,

@@ -16,6 +16,7 @@ import numpy as np
 import ray
 from ray.exceptions import GetTimeoutError, RayActorError, RayTaskError
 
+from khepmj import layouts
 from khepmj.errors import KhepmjError
 from khepmj.simulator import Jobs, Outcomes, SimulatorSettings
 from khepmj.world import resolve_arena
@@ -30,7 +31,7 @@ class EvaluatorActor:
     """One BatchSimulator, compiled once, evaluating chunks of jobs one after another."""
 
     def __init__(self, settings: SimulatorSettings, threads: int):
-        self.simulator = settings.build(threads)
+        self.simulator = layouts.build(settings, threads)
         self._exit_in = None
 
     def ready(self) -> int:
@@ -56,7 +57,8 @@ class RayBackend:
     def __init__(self, settings: SimulatorSettings, address: str | None = None,
                  threads_per_actor: int | None = None, num_actors: int | None = None,
                  chunks_per_actor: int = CHUNKS_PER_ACTOR):
-        resolve_arena(settings.arena)  # a missing arena file is the user's one-line error, here
+        for arena in (settings.arena, *settings.arenas):
+            resolve_arena(arena)  # a missing arena file is the user's one-line error, here
         self.settings = settings
         self.threads_per_actor = max(1, int(threads_per_actor or 1))
         self.chunks_per_actor = max(1, int(chunks_per_actor))

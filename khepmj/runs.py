@@ -25,6 +25,14 @@ BEST = "best.npz"
 PATTERN_COLUMNS = ("generation", "pattern", "x_mm", "y_mm", "heading", "difficulty_sum")
 
 
+def pattern_columns(config: dict) -> tuple[str, ...]:
+    """patterns.csv's columns for a run's config: the paper's, and a pattern's lamp and arena
+    when it carries them (khepmj.patterns), before difficulty_sum."""
+    extra = (("lamp_x_mm", "lamp_y_mm") if (config.get("patterns") or {}).get("any_goal") else ()) + \
+        (("arena",) if len(config.get("arenas") or []) > 1 else ())
+    return PATTERN_COLUMNS[:5] + extra + PATTERN_COLUMNS[5:]
+
+
 def default_dir(method: int) -> Path:
     return Path("runs") / f"method{method}-{datetime.now().strftime('%Y%m%d-%H%M%S')}"
 
@@ -65,7 +73,7 @@ class RunDir:
         run = cls(path)
         atomic_write(path / CONFIG, yaml.safe_dump(config, sort_keys=False).encode())
         atomic_write(path / LOG, (",".join(LOG_COLUMNS) + "\n").encode())
-        atomic_write(path / PATTERNS, (",".join(PATTERN_COLUMNS) + "\n").encode())
+        atomic_write(path / PATTERNS, (",".join(pattern_columns(config)) + "\n").encode())
         return run
 
     @classmethod
@@ -84,12 +92,17 @@ class RunDir:
     def save(self, state: State, gen: Generation) -> None:
         """After a generation: log row, patterns, best controller, then the checkpoint."""
         self._append(LOG, [[_fmt(gen.row[c]) for c in LOG_COLUMNS]])
-        rows = [[gen.row["generation"], i, _fmt(p[0]), _fmt(p[1]), _fmt(p[2]), _fmt(d)]
-                for i, (p, d) in enumerate(zip(gen.patterns, gen.difficulty_sum))]
+        genes = self._pattern_header()[2:-1]
+        rows = [[gen.row["generation"], i] + [str(int(v)) if c == "arena" else _fmt(v) for c, v in zip(genes, p)]
+                + [_fmt(d)] for i, (p, d) in enumerate(zip(gen.patterns, gen.difficulty_sum))]
         self._append(PATTERNS, rows)
         atomic_write(self.path / BEST, _npz_bytes({"genome": state.best, "fitness": state.best_fitness,
                                                    "generation": state.generation - 1}))
         atomic_write(self.path / CHECKPOINT, _npz_bytes(state.arrays()))
+
+    def _pattern_header(self) -> list[str]:
+        with open(self.path / PATTERNS) as f:
+            return f.readline().strip().split(",")
 
     def _append(self, name, rows):
         # rewrite whole: the file stays valid at every instant

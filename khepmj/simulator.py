@@ -149,6 +149,7 @@ class SimulatorSettings:
     noise: bool = True
     occlusion: bool = False
     model: str = "wheeled"  # the robot model (config key world.model)
+    arenas: tuple = ()  # several arenas (khepmj.layouts, the first is `arena`); () for `arena` alone
 
     def build(self, threads: int | None = None, world: World | None = None, native: bool | None = None):
         return BatchSimulator(world or World(self.arena, self.model), threads=threads, max_steps=self.max_steps,

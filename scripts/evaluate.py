@@ -1,5 +1,9 @@
 #!/usr/bin/env python3
-"""Success rate of a run's best controller from the paper's 100 test start points."""
+"""Success rate of a run's best controller from the paper's 100 test start points.
+
+--lamps N tests N lamp positions spread over each arena's free space (the arena's own first),
+each from the 100 starts; --arena repeated tests several layouts (e.g. held out from evolution).
+The JSON then gives the rate per lamp, per arena and overall; --png draws each arena's test."""
 
 import argparse
 import json
@@ -16,7 +20,11 @@ def main(argv=None):
     p.add_argument("source", type=Path, help="a run folder, or a controller .npz (key 'genome')")
     p.add_argument("--trials", type=int, default=10, help="runs from every start point (paper: 10)")
     p.add_argument("--json", type=Path, help="also write the results here")
-    p.add_argument("--arena", help="arena file (default: the run's)")
+    p.add_argument("--arena", action="append", help="arena file (default: the run's first); repeat it to "
+                   "test several layouts")
+    p.add_argument("--lamps", type=int, help="test N lamp positions spread over free space (the arena's own first)")
+    p.add_argument("--png", type=Path, help="also draw the test over the arena here (one file per arena when several: "
+                   "NAME-ARENA.png)")
     p.add_argument("--model", choices=["wheeled", "planar"], help="robot model (default: the run's world.model)")
     p.add_argument("--seed", type=int, default=0, help="noise seed of the test")
     p.add_argument("--threads", type=int)
@@ -29,18 +37,22 @@ def main(argv=None):
     from khepmj.backends import SimulatorSettings, make_backend
     from khepmj.controller import check_genomes
     from khepmj.errors import KhepmjError
+    from khepmj.layouts import load_worlds
     from khepmj.protocol import success_rate
     from khepmj.runs import RunDir
-    from khepmj.world import World
 
     if args.trials < 1:
         raise KhepmjError(f"--trials {args.trials}: must be at least 1")
+    if args.lamps is not None and args.lamps < 1:
+        raise KhepmjError(f"--lamps {args.lamps}: must be at least 1 (lamp positions per arena)")
+    if args.png is not None and args.png.suffix.lower() != ".png":
+        raise KhepmjError(f"--png {args.png}: give a name ending in .png")
     arena, max_steps, goal, noise, occl, model = args.arena, 2000, 50.0, True, False, args.model
     if args.source.is_dir():
         rundir = RunDir.open(args.source)
         cfg = rundir.config()
         ev = cfg.get("evaluation", {})
-        arena = arena or cfg.get("arena")
+        arena = arena or [cfg.get("arena")]
         max_steps, goal = ev.get("max_steps", 2000), ev.get("goal_radius_mm", 50.0)
         noise, occl = ev.get("noise", True), ev.get("occlusion", False)
         model = model or (cfg.get("world") or {}).get("model", "wheeled")
@@ -54,12 +66,17 @@ def main(argv=None):
     else:
         raise KhepmjError(f"{args.source}: no such run folder or controller file")
     genome = check_genomes(genome)[0]
-    world = World(arena, model=model or "wheeled")
+    worlds = load_worlds(arena or [None], model or "wheeled")
+    if args.lamps is not None or len(worlds) > 1:
+        return _generalisation(args, genome, worlds, max_steps, goal, noise, occl)
+    world = worlds[0]
     settings = SimulatorSettings(str(world.arena_path), max_steps, goal, noise, occl, world.robot_model)
     backend = make_backend(args.backend, settings,
                            args.threads, args.ray_address, world)
     try:
         res = success_rate(genome, world, args.trials, args.seed, evaluate=backend.evaluate, goal_radius_mm=goal)
+        if args.png:
+            _draw(args.png, world, res)
     finally:
         backend.close()
     print(f"success_rate {res['success_rate']:.3f} over {args.trials} trials x 100 start points "
@@ -72,6 +89,54 @@ def main(argv=None):
     if args.json:
         args.json.write_text(json.dumps(res, indent=1))
     return 0
+
+
+def _generalisation(args, genome, worlds, max_steps, goal, noise, occl) -> int:
+    """Every arena x every lamp position x the 100 starts x trials, on one backend."""
+    import numpy as np
+
+    from khepmj.backends import SimulatorSettings, make_backend
+    from khepmj.protocol import lamp_success_rate
+
+    lamps = args.lamps or 1
+    names = [str(w.arena_path) for w in worlds]
+    settings = SimulatorSettings(names[0], max_steps, goal, noise, occl, worlds[0].robot_model,
+                                 arenas=tuple(names) if len(worlds) > 1 else ())
+    backend = make_backend(args.backend, settings, args.threads, args.ray_address, worlds)
+    results = []
+    try:
+        for a, world in enumerate(worlds):
+            def evaluate(genomes, jobs, a=a):
+                if len(worlds) > 1:
+                    jobs.arena = np.full(len(jobs), a, dtype=np.int64)
+                return backend.evaluate(genomes, jobs)
+
+            res = lamp_success_rate(genome, world, lamps, args.trials, args.seed, evaluate, goal)
+            results.append({"arena": world.arena_path.name, **res})
+            if args.png:
+                png = args.png if len(worlds) == 1 else args.png.with_name(
+                    f"{args.png.stem}-{world.arena_path.stem}.png")
+                _draw(png, world, res)
+    finally:
+        backend.close()
+    overall = float(np.mean([r["success_rate"] for r in results]))
+    print(f"success_rate {overall:.3f} over {len(worlds)} arena(s) x {lamps} lamp(s) x 100 start points x "
+          f"{args.trials} trials")
+    for r in results:
+        rates = " ".join(f"{100 * lamp['success_rate']:.0f}" for lamp in r["lamps"])
+        print(f"  {r['arena']}: {r['success_rate']:.3f}  (per lamp, %: {rates})")
+    if args.json:
+        args.json.write_text(json.dumps({"success_rate": overall, "trials": args.trials, "lamps": lamps,
+                                         "arenas": results}, indent=1))
+    return 0
+
+
+def _draw(path, world, res) -> None:
+    """The test over the arena (khepmj.pictures.grid_figure), without paths."""
+    from khepmj.pictures import grid_figure, save_png
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    save_png(grid_figure(world, res, []), path)
 
 
 if __name__ == "__main__":
