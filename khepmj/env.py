@@ -14,6 +14,11 @@ distance to the goal, mm) every step (A = 0.1, so mm / 10) plus, at the last ste
 the rest of the fitness, so that an episode's return is its fitness minus
 A * (B - start distance), a constant of the start. Discount 1.0; reaching the goal is
 a termination (discount 0), running out of steps a truncation (discount 1).
+
+The goal lamp (issue 16): lamp=None is the arena's `lamp` site; (x mm, y mm) puts it there for
+every episode; "random" draws it each episode over free space (before the start, which is then
+drawn at least the goal radius + 50 mm from it). The episode is then the job with that lamp, and
+render() draws the lamp where the episode has it.
 """
 
 import os
@@ -26,6 +31,7 @@ from dm_env import specs
 from khepmj import controller, sensors
 from khepmj.errors import KhepmjError
 from khepmj.fitness import B_MM, MAX_STEPS, A, fitness
+from khepmj.patterns import GOAL_MARGIN_MM
 from khepmj.simulator import GOAL_RADIUS_MM, BatchSimulator, Jobs, LockstepBatch
 from khepmj.world import N_SENSORS, World
 
@@ -53,7 +59,8 @@ class KheperaEnv(dm_env.Environment):
                  start: tuple[float, float, float] | None = None, random: Random = None,
                  action: str = "discrete", reward: str = "fitness", max_steps: int = MAX_STEPS,
                  goal_radius_mm: float = GOAL_RADIUS_MM, noise: bool = True, occlusion: bool = False,
-                 noise_seed: int | None = None, model: str = "wheeled"):
+                 noise_seed: int | None = None, model: str = "wheeled",
+                 lamp: tuple[float, float] | str | None = None):
         if action not in ACTIONS:
             raise KhepmjError(f"action={action!r} is not one of {', '.join(ACTIONS)}")
         if reward not in REWARDS:
@@ -67,6 +74,8 @@ class KheperaEnv(dm_env.Environment):
                                    native=False)  # the env steps LockstepBatch itself
         self._action_kind, self._reward_kind = action, reward
         self._random = _as_random(random)
+        self._lamp_kind = self._check_lamp(lamp)
+        self._goal = None if isinstance(self._lamp_kind, str) else self._lamp_kind
         self._fixed_start = None if start is None else self._check_start(start)
         self._fixed_noise_seed = None if noise_seed is None else _check_noise_seed(noise_seed)
         self._observation_spec = _observation_spec(world, noise)
@@ -86,6 +95,8 @@ class KheperaEnv(dm_env.Environment):
 
     # --- dm_env.Environment -----------------------------------------------------
     def reset(self) -> dm_env.TimeStep:
+        if self._lamp_kind == "random":
+            self._goal = self._draw_lamp()
         self._start = self._fixed_start or self._draw_start()
         self._noise_seed = (self._fixed_noise_seed if self._fixed_noise_seed is not None
                             else _draw_noise_seed(self._random))
@@ -166,7 +177,14 @@ class KheperaEnv(dm_env.Environment):
         """The current episode as a job for BatchSimulator.evaluate (genome index 0)."""
         if self._start is None:
             raise KhepmjError("the environment has no episode yet: call reset() first")
-        return Jobs.make(0, *self._start, self._noise_seed)
+        if self._goal is None:
+            return Jobs.make(0, *self._start, self._noise_seed)
+        return Jobs.make(0, *self._start, self._noise_seed, *self._goal)
+
+    @property
+    def goal_mm(self) -> np.ndarray:
+        """Where the goal lamp is in the current episode (x mm, y mm)."""
+        return self.world.goal_mm if self._goal is None else np.array(self._goal)
 
     # --- internals --------------------------------------------------------------
     def _observe(self) -> dict[str, np.ndarray]:
@@ -203,19 +221,43 @@ class KheperaEnv(dm_env.Environment):
         if not np.isfinite(heading):
             raise KhepmjError(f"start heading {heading} is not a finite angle (radians)")
         self.world.check_start(x, y)
-        goal = self.world.goal_mm
+        if self._lamp_kind == "random":
+            return (x, y, heading)  # each episode's lamp is drawn away from it
+        goal = self.goal_mm
         if np.hypot(x - goal[0], y - goal[1]) < self._sim.goal_radius_mm:
             raise KhepmjError(f"start point ({x:g}, {y:g}) mm is within {self._sim.goal_radius_mm:g} mm "
                               "of the lamp: the episode would be over before its first step")
         return (x, y, heading)
 
     def _draw_start(self) -> tuple[float, float, float]:
-        goal = self.world.goal_mm
+        goal = self.goal_mm
+        # a drawn lamp keeps the test's margin (khepmj.protocol.GOAL_MARGIN_MM) from the start
+        reach = self._sim.goal_radius_mm + (GOAL_MARGIN_MM if self._lamp_kind == "random" else 0.0)
         while True:
             x, y = self.world.sample_free(self._random, 1)[0]
             heading = float(self._random.uniform(-np.pi, np.pi))
-            if np.hypot(x - goal[0], y - goal[1]) >= self._sim.goal_radius_mm:
+            if np.hypot(x - goal[0], y - goal[1]) >= reach:
                 return (float(x), float(y), heading)
+
+    def _draw_lamp(self) -> tuple[float, float]:
+        """A lamp over free space (a fixed start keeps the margin from it)."""
+        while True:
+            x, y = self.world.sample_free(self._random, 1)[0]
+            s = self._fixed_start
+            if s is None or np.hypot(x - s[0], y - s[1]) >= self._sim.goal_radius_mm + GOAL_MARGIN_MM:
+                return (float(x), float(y))
+
+    def _check_lamp(self, lamp):
+        if lamp is None or (isinstance(lamp, str) and lamp == "random"):
+            return lamp
+        try:
+            if isinstance(lamp, str):
+                raise ValueError
+            x, y = (float(v) for v in lamp)
+        except (TypeError, ValueError):
+            raise KhepmjError(f"lamp={lamp!r} must be None, 'random' or (x mm, y mm)") from None
+        self.world.check_goal((x, y), "lamp", self._sim.goal_radius_mm)
+        return (x, y)
 
     # --- rendering --------------------------------------------------------------
     def render(self, height: int = 240, width: int = 320, camera: int | str | None = None) -> np.ndarray:
@@ -230,6 +272,8 @@ class KheperaEnv(dm_env.Environment):
         model, data = self.world.render_model, self._render_data
         mujoco.mj_setState(model, data, self._batch.state[0], self.world.state_spec)
         mujoco.mj_forward(model, data)
+        if self._goal is not None:
+            self.world.place_lamp(model, data, self._goal)
         renderer = self._renderer_for(int(height), int(width))
         view = _top_camera(self.world, width / height) if camera is None else camera
         try:

@@ -20,7 +20,7 @@ from khepmj.errors import KhepmjError
 from khepmj.fitness import MAX_STEPS, fitness
 from khepmj.noise import derive_seed
 from khepmj.pictures import grid_figure, plan_bounds_mm, save_png
-from khepmj.protocol import success_rate, test_jobs, test_points
+from khepmj.protocol import lamp_success_rate, success_rate, test_jobs, test_points
 from khepmj.simulator import BatchSimulator, Jobs, Outcomes
 from khepmj.world import World
 
@@ -64,12 +64,14 @@ def frame_count(steps_per_start, every: int, fps: float, hold_s: float = HOLD_S)
 
 
 def record(genome, world: World, starts: np.ndarray, seed: int = 0,
-           simulator: BatchSimulator | None = None, max_steps: int = MAX_STEPS) -> Outcomes:
-    """One run from each start (x mm, y mm, heading rad), with trajectories."""
+           simulator: BatchSimulator | None = None, max_steps: int = MAX_STEPS, goals=None) -> Outcomes:
+    """One run from each start (x mm, y mm, heading rad), with trajectories; goals: (n, 2) mm each
+    run's own lamp, or None for the arena's."""
     sim = simulator or BatchSimulator(world, max_steps=max_steps)
     starts = np.atleast_2d(np.asarray(starts, dtype=float))
     seeds = np.array([derive_seed(seed, _SEED_ROLE, k) for k in range(len(starts))], dtype=np.uint64)
-    jobs = Jobs.make(0, starts[:, 0], starts[:, 1], starts[:, 2], seeds)
+    own = {} if goals is None else dict(zip(("goal_x_mm", "goal_y_mm"), np.atleast_2d(goals).astype(float).T))
+    jobs = Jobs.make(0, starts[:, 0], starts[:, 1], starts[:, 2], seeds, **own)
     return sim.evaluate(np.atleast_2d(genome), jobs, trajectory=True)
 
 
@@ -94,9 +96,12 @@ class TopDownView:
         self.data.qpos[q:q + self.world.pose_nq] = self.world.pose_qpos(x_mm, y_mm, heading)
         mujoco.mj_kinematics(self.world.render_model, self.data)
 
-    def frame(self, path: np.ndarray, step: int) -> np.ndarray:
-        """The robot at path[step] with its path so far as a trail: (H, W, 3) uint8."""
+    def frame(self, path: np.ndarray, step: int, goal_mm=None) -> np.ndarray:
+        """The robot at path[step] with its path so far as a trail: (H, W, 3) uint8; the lamp at
+        goal_mm (None: where the arena has it)."""
         self.pose(*path[step])
+        if goal_mm is not None:
+            self.world.place_lamp(self.world.render_model, self.data, goal_mm)
         self.renderer.update_scene(self.data, self.camera)
         scene = self.renderer.scene
         _add_start_mark(scene, path[0])
@@ -110,10 +115,11 @@ class TopDownView:
 def write_video(genome, world: World, path, starts=None, max_steps: int = MAX_STEPS,
                 size: tuple[int, int] = DEFAULT_SIZE, fps: float = DEFAULT_FPS,
                 every: int = DEFAULT_EVERY, seed: int = 0, simulator: BatchSimulator | None = None,
-                hold_s: float = HOLD_S) -> int:
+                hold_s: float = HOLD_S, goals=None) -> int:
     """A video of one run from each start, one after another; returns the frames written.
 
     starts: (n, 3) x mm, y mm, heading rad, or a number of spread test points (default 4).
+    goals: (n, 2) mm, each run's own lamp (drawn there), or None for the arena's.
     max_steps applies when no simulator is given (a simulator brings its own).
     """
     path = _check_out(path)
@@ -126,18 +132,19 @@ def write_video(genome, world: World, path, starts=None, max_steps: int = MAX_ST
         starts = spread_starts(world, DEFAULT_STARTS if starts is None else int(starts))
     sim = simulator or BatchSimulator(world, max_steps=max_steps)
     view = TopDownView(world, (width, height))  # before the runs: a missing GL fails fast
-    outcomes = record(genome, world, starts, seed, sim)
+    outcomes = record(genome, world, starts, seed, sim, goals=goals)
+    goals = [None] * len(outcomes) if goals is None else np.atleast_2d(goals)
     writer = _open_writer(path, (width, height), fps)
     written = 0
     try:
         for k, trajectory in enumerate(outcomes.trajectories):
-            texts = _Captions(world, sim, trajectory, k, len(outcomes))
+            texts = _Captions(world, sim, trajectory, k, len(outcomes), goals[k])
             image = None
             for step in frame_steps(len(trajectory) - 1, every):
-                image = _caption(view.frame(trajectory, step), texts.at(step))
+                image = _caption(view.frame(trajectory, step, goals[k]), texts.at(step))
                 writer.send(image)
                 written += 1
-            held = _caption(view.frame(trajectory, len(trajectory) - 1), texts.final(outcomes, k))
+            held = _caption(view.frame(trajectory, len(trajectory) - 1, goals[k]), texts.final(outcomes, k))
             for _ in range(int(round(hold_s * fps))):
                 writer.send(held)
                 written += 1
@@ -148,14 +155,20 @@ def write_video(genome, world: World, path, starts=None, max_steps: int = MAX_ST
 
 
 def write_grid_png(genome, world: World, path, trials: int = 10, seed: int = 0,
-                   simulator: BatchSimulator | None = None) -> dict:
-    """The success test drawn over the arena into a PNG; returns protocol.success_rate's dict."""
+                   simulator: BatchSimulator | None = None, lamps: int | None = None) -> dict:
+    """The success test drawn over the arena into a PNG; returns protocol.success_rate's dict
+    (lamps: protocol.lamp_success_rate's over that many lamp positions, the lamps drawn)."""
     path = Path(path)
     if path.suffix.lower() != ".png":
         raise KhepmjError(f"picture file {path}: give a name ending in .png")
     if trials < 1:
         raise KhepmjError(f"trials {trials}: give 1 or more")
     sim = simulator or BatchSimulator(world)
+    if lamps is not None:
+        result = lamp_success_rate(genome, world, lamps, trials, seed, sim.evaluate, sim.goal_radius_mm)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        save_png(grid_figure(world, result, []), path)
+        return result
     result = success_rate(genome, world, trials=trials, seed=seed, simulator=sim)
     picks = (np.arange(GRID_PATHS) * 100) // GRID_PATHS
     jobs = test_jobs(world, 1, seed, goal_radius_mm=sim.goal_radius_mm).take(picks)  # trial 0 from these points
@@ -168,10 +181,13 @@ def write_grid_png(genome, world: World, path, trials: int = 10, seed: int = 0,
 class _Captions:
     """The lines written on a frame: which start, the step and the fitness so far."""
 
-    def __init__(self, world: World, sim: BatchSimulator, trajectory: np.ndarray, k: int, n: int):
+    def __init__(self, world: World, sim: BatchSimulator, trajectory: np.ndarray, k: int, n: int, goal=None):
         x, y, h = trajectory[0]
         self.head = f"start {k + 1}/{n} ({x:.0f}, {y:.0f}) mm {np.degrees(h):.0f} deg"
-        self.dist = np.hypot(trajectory[:, 0] - world.goal_mm[0], trajectory[:, 1] - world.goal_mm[1])
+        goal = world.goal_mm if goal is None else goal
+        if goal is not world.goal_mm:
+            self.head += f", lamp ({goal[0]:.0f}, {goal[1]:.0f})"
+        self.dist = np.hypot(trajectory[:, 0] - goal[0], trajectory[:, 1] - goal[1])
         self.goal_radius = sim.goal_radius_mm
         self.max_steps = sim.max_steps
 

@@ -340,6 +340,16 @@ class World:
                               f"robot's centre (35 mm clear of obstacles) never comes within {radius:g} mm of it")
 
     # --- rendering ---------------------------------------------------------------
+    def place_lamp(self, model: mujoco.MjModel, data: mujoco.MjData, goal_mm) -> None:
+        """Draw the goal lamp at goal_mm (a job's own lamp) in a picture of data, after its kinematics:
+        the `lamp` site, and a light named `lamp` when the arena has one. Physics never reads them."""
+        site = model.site("lamp").id
+        data.site_xpos[site, :2] = np.asarray(goal_mm, dtype=float) / 1000.0
+        light = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_LIGHT, "lamp")
+        if light >= 0:
+            data.light_xpos[light, :2] = np.asarray(goal_mm, dtype=float) / 1000.0
+
+
     def _hide_visual_geoms(self, m: mujoco.MjModel) -> dict:
         """Make the arena's purely visual geoms (contype = conaffinity = 0) of m invisible to the IR
         rays (MuJoCo's rays skip a geom whose colour is transparent); render_model shows them."""

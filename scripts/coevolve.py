@@ -2,6 +2,7 @@
 """Run one of the paper's eight methods (or 9-10 beyond it): python scripts/coevolve.py --method 5"""
 
 import argparse
+import json
 import sys
 import time
 from pathlib import Path
@@ -10,13 +11,16 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from khepmj.cli import run  # noqa: E402
 
+GRID_LAMPS = 5  # lamp positions of an any-goal run's grid.png (scripts/evaluate.py --lamps for more)
+
 
 def parse(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--method", type=int, help="1-8, as in the paper's section 5, or 9-10 beyond it "
                    "(competitive sharing + hall of fame, docs/MODEL.md; default 5)")
     p.add_argument("--config", type=Path, help="a config file instead of configs/methodN.yaml")
-    p.add_argument("--arena", help="arena file (default: the config's, arena/paper.xml)")
+    p.add_argument("--arena", action="append", help="arena file (default: the config's, arena/paper.xml); "
+                   "repeat it to evolve on several layouts (each pattern then picks one)")
     p.add_argument("--generations", type=int)
     p.add_argument("--seed", type=int)
     p.add_argument("--out", type=Path, help="run folder (default runs/method<N>-<timestamp>)")
@@ -36,17 +40,19 @@ def parse(argv=None):
 def resolve(args):
     from khepmj import config
     from khepmj.errors import KhepmjError
-    from khepmj.world import arena_ref
 
     sets = list(args.set)
-    for key, value in (("arena", args.arena), ("generations", args.generations), ("seed", args.seed),
+    if args.arena:  # one --arena: that layout alone; several: the list (json is YAML's flow form)
+        sets += [f"arena={args.arena[0]}", "arenas=[]"] if len(args.arena) == 1 else [
+            "arenas=" + json.dumps(args.arena)]
+    for key, value in (("generations", args.generations), ("seed", args.seed),
                        ("run.threads", args.threads), ("run.backend", args.backend),
                        ("run.ray_address", args.ray_address)):
         if value is not None:
             sets.append(f"{key}={value}")
     if args.resume is None:
         cfg, _ = config.load(args.method, args.config, sets, args.preset)
-        cfg.arena = arena_ref(cfg.arena)
+        _arena_refs(cfg)
         return cfg, None
     from khepmj.runs import RunDir
 
@@ -62,10 +68,10 @@ def resolve(args):
             given = config.build(data, f"{rundir.path / 'config.yaml'} with the flags given")
         else:
             given, _ = config.load(args.method or cfg.method, args.config, sets, args.preset)
-        if args.arena is not None:
-            given.arena = arena_ref(given.arena)
+        if args.arena:
+            _arena_refs(given)
         else:
-            given.arena = cfg.arena
+            given.arena, given.arenas = cfg.arena, cfg.arenas
         a, b = config.flatten(cfg.to_dict()), config.flatten(given.to_dict())
         differ = [k for k in a if a[k] != b.get(k) and not k.startswith("run.") and k != "generations"]
         if differ:
@@ -76,26 +82,38 @@ def resolve(args):
     return cfg, rundir
 
 
+def _arena_refs(cfg) -> None:
+    """The arenas as the config records them (khepmj.world.arena_ref); a list of one is that arena."""
+    from khepmj.world import arena_ref
+
+    if len(cfg.arenas) == 1:
+        cfg.arena, cfg.arenas = cfg.arenas[0], []
+    cfg.arenas = [arena_ref(a) for a in cfg.arenas]
+    cfg.arena = cfg.arenas[0] if cfg.arenas else arena_ref(cfg.arena)
+
+
 def main(argv=None):
     args = parse(argv)
     cfg, rundir = resolve(args)
 
     from khepmj import config, plots
     from khepmj.backends import SimulatorSettings, make_backend
+    from khepmj.layouts import load_worlds
     from khepmj.progress import Progress
     from khepmj.runs import RunDir, default_dir, evolve, open_state
-    from khepmj.world import World
 
-    world = World(cfg.arena, model=cfg.world.model)
+    worlds = load_worlds(cfg.arenas or [cfg.arena], cfg.world.model)
+    world = worlds[0]
     if cfg.coevolution.scheme == "ga_fixed":
-        world.check_start(*cfg.coevolution.fixed_start[:2], "coevolution.fixed_start")
+        for w in worlds:
+            w.check_start(*cfg.coevolution.fixed_start[:2], "coevolution.fixed_start")
     if rundir is None:
         rundir = RunDir.create(args.out or default_dir(cfg.method), cfg.to_dict())
-    state = open_state(rundir, cfg, world)
+    state = open_state(rundir, cfg, worlds)
     ev = cfg.evaluation
     settings = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise, ev.occlusion,
-                                 cfg.world.model)
-    backend = make_backend(cfg.run.backend, settings, cfg.run.threads, cfg.run.ray_address, world,
+                                 cfg.world.model, arenas=tuple(cfg.arenas))
+    backend = make_backend(cfg.run.backend, settings, cfg.run.threads, cfg.run.ray_address, worlds,
                            cfg.run.ray_actors)
     progress = Progress(cfg.generations, state.generation, enabled=not args.no_progress)
     if args.preset in config.PRESET_NOTES:
@@ -105,7 +123,7 @@ def main(argv=None):
           file=sys.stderr)
     t0 = time.perf_counter()
     try:
-        state = evolve(cfg, world, rundir, state, backend.evaluate, progress.update)
+        state = evolve(cfg, worlds, rundir, state, backend.evaluate, progress.update)
     finally:
         progress.close()
         backend.close()
@@ -143,10 +161,13 @@ def finish(cfg, world, rundir, state, video, plots):
         sim = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise,
                                 ev.occlusion, cfg.world.model).build(cfg.run.threads, world)
         if cfg.run.grid_png:
+            # an any-goal run is tested on GRID_LAMPS lamps spread over its (first) arena
+            lamps = GRID_LAMPS if cfg.patterns.any_goal else None
             res = render.write_grid_png(state.best, world, rundir.path / "grid.png",
-                                        trials=cfg.run.grid_trials, seed=cfg.seed, simulator=sim)
+                                        trials=cfg.run.grid_trials, seed=cfg.seed, simulator=sim, lamps=lamps)
             print(f"success rate of the best controller: {res['success_rate']:.2f} "
-                  f"({cfg.run.grid_trials} trials; scripts/evaluate.py for the paper's 10)", file=sys.stderr)
+                  f"({cfg.run.grid_trials} trials{f' x {lamps} lamps' if lamps else ''}; "
+                  "scripts/evaluate.py for the paper's 10)", file=sys.stderr)
         if video:
             r = cfg.run
             render.write_video(state.best, world, rundir.path / "best.mp4", starts=r.video_starts,
