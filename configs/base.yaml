@@ -4,6 +4,9 @@
 seed: 0
 generations: 100
 arena: paper                 # arena/paper.xml; any arena file path works (arena/README.md)
+# not in the paper (issue 16): several layouts in one run, e.g. [paper, corner, maze]; each pattern
+# then picks one (--arena a --arena b on the command line). []: `arena` alone
+arenas: []
 
 world:
   model: wheeled             # not in the paper: 'planar' slides the same chassis and sensors on x, y, yaw
@@ -32,6 +35,9 @@ patterns:
   mutation_sigma_mm: 150     # a mutated x or y moves by N(0, 150 mm); a point that lands in an obstacle is repaired
   mutation_sigma_heading: 0.5
   elitism: true
+  # not in the paper (issue 16): a pattern also carries the goal lamp (x, y, heading, lamp x, lamp y),
+  # drawn over free space and evolved like the start (docs/MODEL.md "Any goal, any layout"); any method
+  any_goal: false
 
 coevolution:
   scheme: standard

@@ -98,3 +98,36 @@ def test_a_lamp_in_an_obstacle_is_refused():
         sim.evaluate(np.zeros((1, GENOME_LENGTH)), Jobs.make(0, 300, 300, 0.0, 0, 800.0, 550.0))
     with pytest.raises(KhepmjError, match="outside the walls"):
         sim.evaluate(np.zeros((1, GENOME_LENGTH)), Jobs.make(0, 300, 300, 0.0, 0, 1200.0, 550.0))
+
+
+def test_env_draws_a_lamp_each_episode_and_is_the_evaluators_job():
+    from khepmj.env import KheperaEnv
+
+    env = KheperaEnv("paper", lamp="random", random=5, model="planar", max_steps=40)
+    goals = []
+    for _ in range(2):
+        ts = env.reset()
+        goals.append(env.goal_mm.copy())
+        assert env.world.is_free(*env.goal_mm)
+        assert np.hypot(*(np.array(env.start[:2]) - env.goal_mm)) >= 100.0
+        while not ts.last():
+            ts = env.step(0)
+        want = BatchSimulator(env.world, threads=1, max_steps=40, native=True).evaluate(
+            np.zeros((1, GENOME_LENGTH)) + np.r_[np.zeros(GENOME_LENGTH - 34), np.ones(34)], env.job)
+        assert env.distance_mm == want.final_distance_mm[0], "the episode is the job with its own lamp"
+    assert not np.array_equal(goals[0], goals[1])
+    with pytest.raises(KhepmjError, match="inside or too close"):
+        KheperaEnv("paper", lamp=(800.0, 550.0), model="planar")
+
+
+def test_a_picture_draws_the_lamp_where_the_job_had_it():
+    import mujoco
+
+    from khepmj.world import World
+
+    world = World("paper", model="planar")
+    model = world.render_model
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    world.place_lamp(model, data, MOVED)
+    np.testing.assert_allclose(data.site_xpos[model.site("lamp").id][:2], np.array(MOVED) / 1000.0)
