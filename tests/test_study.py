@@ -223,3 +223,24 @@ def test_a_study_simulates_the_robot_its_config_names(tmp_path):
     with BatchSimulator(planar, max_steps=150) as sim:
         mine = success_rate(genome, planar, 2, 0, simulator=sim)["per_point"]
     assert recorded == mine
+
+
+def test_a_cell_older_than_a_config_key_resumes(study, tmp_path):
+    """A cell begun before a key existed (its config.yaml lacks it) resumes when the key's default is the study's."""
+    import yaml
+
+    old = tmp_path / "old"
+    shutil.copytree(study, old)
+    cell = old / "m8-s1"
+    (cell / "success.json").unlink()
+    data = yaml.safe_load((cell / "config.yaml").read_text())
+    del data["arenas"], data["patterns"]["any_goal"]
+    (cell / "config.yaml").write_text(yaml.safe_dump(data))
+    r = _run(TINY + ["--out", str(old)])
+    assert r.returncode == 0, r.stderr
+    assert _summary(old) == _summary(study)
+    # a key the cell has with another value than the study's is still refused
+    (cell / "success.json").unlink()
+    data["evaluation"]["max_steps"] = 160
+    (cell / "config.yaml").write_text(yaml.safe_dump(data))
+    assert "max_steps" in _one_line_error(_run(TINY + ["--out", str(old)]))
