@@ -21,7 +21,6 @@ seeds:
 arena: arena/paper.xml
 preset: null
 generations: null
-set:
-  world.model: planar
+set: {}
 test_trials: 10
 test_seed: 0

@@ -3,7 +3,7 @@ seed: 2
 generations: 100
 arena: arena/paper.xml
 world:
-  model: planar
+  model: wheeled
 evaluation:
   max_steps: 2000
   goal_radius_mm: 50.0

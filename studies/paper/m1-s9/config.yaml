@@ -2,9 +2,8 @@ method: 1
 seed: 9
 generations: 100
 arena: arena/paper.xml
-arenas: []
 world:
-  model: planar
+  model: wheeled
 evaluation:
   max_steps: 2000
   goal_radius_mm: 50.0
@@ -26,7 +25,6 @@ patterns:
   mutation_sigma_mm: 150.0
   mutation_sigma_heading: 0.5
   elitism: true
-  any_goal: false
 coevolution:
   scheme: ga_fixed
   top_k: 3
