@@ -69,7 +69,7 @@ class KheperaEnv(dm_env.Environment):
         self._random = _as_random(random)
         self._fixed_start = None if start is None else self._check_start(start)
         self._fixed_noise_seed = None if noise_seed is None else _check_noise_seed(noise_seed)
-        self._observation_spec = _observation_spec(world, noise)
+        self._observation_spec = observation_specs(world, noise)
         self._action_spec = (specs.DiscreteArray(4, dtype=np.int64, name="action") if action == "discrete"
                              else specs.BoundedArray((2,), np.float64, 0.0, 1.0, name="outputs"))
         self._batch: LockstepBatch | None = None
@@ -152,6 +152,20 @@ class KheperaEnv(dm_env.Environment):
         return self._noise_seed
 
     @property
+    def random(self) -> np.random.RandomState | np.random.Generator:
+        """Where the next episodes' starts and noise seeds are drawn from (settable, as `random=`)."""
+        return self._random
+
+    @random.setter
+    def random(self, random: Random) -> None:
+        self._random = _as_random(random)
+
+    @property
+    def unstable(self) -> bool:
+        """Whether the physics blew up in the last step (step() raised; reset() starts another)."""
+        return self._batch is not None and bool(self._batch.unstable[0])
+
+    @property
     def steps(self) -> int:
         """Control steps taken in the current episode."""
         return self._steps
@@ -210,12 +224,7 @@ class KheperaEnv(dm_env.Environment):
         return (x, y, heading)
 
     def _draw_start(self) -> tuple[float, float, float]:
-        goal = self.world.goal_mm
-        while True:
-            x, y = self.world.sample_free(self._random, 1)[0]
-            heading = float(self._random.uniform(-np.pi, np.pi))
-            if np.hypot(x - goal[0], y - goal[1]) >= self._sim.goal_radius_mm:
-                return (float(x), float(y), heading)
+        return draw_start(self.world, self._random, self._sim.goal_radius_mm)
 
     # --- rendering --------------------------------------------------------------
     def render(self, height: int = 240, width: int = 320, camera: int | str | None = None) -> np.ndarray:
@@ -270,6 +279,17 @@ def _as_random(random: Random) -> np.random.RandomState | np.random.Generator:
     raise KhepmjError(f"random={random!r} must be an int seed, a np.random.RandomState or Generator, or None")
 
 
+def draw_start(world: World, rng: np.random.RandomState | np.random.Generator,
+               goal_radius_mm: float) -> tuple[float, float, float]:
+    """A start (x mm, y mm, heading rad) uniform over free space outside the goal radius."""
+    goal = world.goal_mm
+    while True:
+        x, y = world.sample_free(rng, 1)[0]
+        heading = float(rng.uniform(-np.pi, np.pi))
+        if np.hypot(x - goal[0], y - goal[1]) >= goal_radius_mm:
+            return (float(x), float(y), heading)
+
+
 def _draw_noise_seed(rng: np.random.RandomState | np.random.Generator) -> int:
     draw = rng.integers if isinstance(rng, np.random.Generator) else rng.randint
     return int(draw(0, NOISE_SEED_LIMIT, dtype=np.uint64))
@@ -292,7 +312,7 @@ def _arena_extent_mm(world: World) -> tuple[np.ndarray, np.ndarray]:
     return lo.min(axis=0), hi.max(axis=0)
 
 
-def _observation_spec(world: World, noise: bool) -> dict[str, specs.BoundedArray]:
+def observation_specs(world: World, noise: bool) -> dict[str, specs.BoundedArray]:
     lo, hi = _arena_extent_mm(world)
     # the light noise multiplies by 0.95..1.05, so readings reach 47.5..525
     light_lo, light_hi = (sensors.LIGHT_MIN, sensors.LIGHT_DARK)

@@ -14,6 +14,7 @@ the job's seed, the MLP never mixes rows, each simulation is its own, no solver 
 import os
 from dataclasses import dataclass, field
 
+import mujoco
 import numpy as np
 from mujoco import batch as mj_batch
 
@@ -337,6 +338,21 @@ class LockstepBatch:
         for name in ("index", "_ids", "w_in", "w_out", "keys", "ranges", "x", "y", "heading", "unstable"):
             setattr(self, name, getattr(self, name)[keep])
         return True
+
+    def restart(self, rows, jobs: Jobs) -> None:
+        """New episodes in these rows of the active set, from these jobs' starts and noise seeds, as a
+        fresh batch would begin them (for khepmj.gym_vector, whose robots never leave the batch)."""
+        ids = self._ids[rows]
+        m, q = self.world.model, self.world.qpos_offset
+        self._physics.reset(ids, stage=mujoco.mjtStage.mjSTAGE_NONE)
+        start = self.world.initial_states(jobs.x_mm, jobs.y_mm, jobs.heading)
+        self._qpos[ids] = start[:, q:q + m.nq]
+        self._qvel[ids] = start[:, q + m.nq:q + m.nq + m.nv]
+        self._physics.forward(ids)
+        self.ranges[rows] = self._sensordata[np.ix_(ids, self.world.rangefinder_adr)]
+        self.keys[rows] = noise.job_keys(jobs.noise_seed)
+        self.unstable[rows] = False
+        self.pose()
 
     def readings(self, step):
         """IR counts (A, 8), light readings (A, 8), motor-noise uniforms (A, 2) or None."""
