@@ -3,6 +3,7 @@
 
     python scripts/bench.py --json bench.json            # evaluator, both robot models: closed vs open loop
     python scripts/bench.py --generations 5 8 --json g.json   # time generations of methods 5 and 8
+    python scripts/bench.py --vector 256 --json v.json       # the Gymnasium vector env against the numpy loop
 """
 
 import argparse
@@ -281,6 +282,45 @@ def generation_bench(args):
     return res
 
 
+def vector_bench(args):
+    """khepmj.gym_vector's control steps/s at N robots (random actions, every robot running all its steps, as
+    the evaluator's loops are timed here) against the numpy loop's, both on this process's one core."""
+    import os
+    import statistics
+
+    from khepmj.gym_vector import KheperaVectorEnv
+    from khepmj.simulator import BatchSimulator
+    from khepmj.world import World
+
+    n, steps = args.vector, args.steps
+    world = World(args.arena, model=args.models[0])
+    genomes, jobs = _jobs(world, n)
+    actions = np.random.default_rng(1).integers(0, 4, (steps, n))
+    # max_steps past the timed steps: no robot restarts, as none leaves the numpy loop's batch
+    vec = KheperaVectorEnv(n, world, max_steps=steps + 1, goal_radius_mm=1e-9)
+    reps = {"vector": [], "numpy": [], "vector_cpu": [], "numpy_cpu": []}
+    with BatchSimulator(world, threads=1, native=False, max_steps=steps, goal_radius_mm=1e-9) as sim:
+        for _ in range(args.repeats):  # interleaved, so machine noise hits both alike
+            vec.reset(seed=0)
+            t, c = time.perf_counter(), time.process_time()
+            for a in actions:
+                vec.step(a)
+            reps["vector"].append(n * steps / (time.perf_counter() - t))
+            reps["vector_cpu"].append(n * steps / (time.process_time() - c))
+            reps["numpy"].append(closed_loop(sim, genomes, jobs, reps["numpy_cpu"]))
+    med = {k: statistics.median(v) for k, v in reps.items()}
+    res = {"robots": n, "steps": steps, "model": world.robot_model, "arena": world.arena_path.name,
+           "vector_env_control_steps_per_s": med["vector"], "numpy_loop_control_steps_per_s": med["numpy"],
+           "ratio_to_numpy_loop": med["vector"] / med["numpy"],
+           "vector_env_cpu_control_steps_per_s": med["vector_cpu"],
+           "numpy_loop_cpu_control_steps_per_s": med["numpy_cpu"],
+           "ratio_to_numpy_loop_cpu": med["vector_cpu"] / med["numpy_cpu"], "repeats": args.repeats,
+           "load_average_after": os.getloadavg()}
+    for k, v in res.items():
+        print(f"{k:48s} {v:16,.2f}" if isinstance(v, float) else f"{k:48s} {v}")
+    return res
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--json", type=Path)
@@ -295,8 +335,11 @@ def main():
                    help="skip timing the loop as it was before issue 11 (MuJoCo's rangefinders, midphase, islands)")
     p.add_argument("--generations", type=int, nargs="+", metavar=("G", "METHOD"),
                    help="time G generations of each METHOD at the paper's sizes")
+    p.add_argument("--vector", type=int, metavar="N", help="time the Gymnasium vector env of N robots instead")
     args = p.parse_args()
-    if args.generations:
+    if args.vector:
+        res = vector_bench(args)
+    elif args.generations:
         args.methods = args.generations[1:] or [5, 8]
         args.generations = args.generations[0]
         res = generation_bench(args)

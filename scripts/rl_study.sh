@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The RL comparison of docs/REPRODUCTION.md (issue 19): PPO at 20M environment steps, 3 seeds, both
+# policies, its learning curve tested every 1M steps (so 5M and 20M are exact curve points), beside
+# methods 2 and 8 at the same environment steps (counted by replaying their runs: scripts/env_steps.py).
+# Resumable: run it again and every finished part is skipped, a stopped PPO run goes on from its last
+# curve point. Cost, measured 2026-12-14 on 2 shared cores: PPO trains at ~8k environment steps/s on
+# one core and each test takes ~25-30 s, so one run is ~50 min and the six ~5 hours (one core); the
+# replays, ~2 min each for method 2 and ~5 min for method 8 up to 20M steps.
+# Needs the [rl] extra (README). Results under studies/rl/ (small JSON files; model.zip is ~100 kB).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PYTHON=${PYTHON:-python3}
+OUT=${OUT:-studies/rl}
+STEPS=${STEPS:-20M}
+mkdir -p "$OUT"
+for seed in 0 1 2; do
+  for policy in mlp17 64x64; do
+    run="$OUT/ppo-$policy-s$seed"
+    [ -f "$run/result.json" ] && continue
+    "$PYTHON" scripts/rl_baseline.py --out "$run" --steps "$STEPS" --curve-points 20 --policy "$policy" \
+      --seed "$seed" --arena paper --model planar
+  done
+done
+# methods 2 and 8 as the paper study runs them (planar robot, its configs), replayed and counted
+for method in 2 8; do
+  for seed in 0 1 2; do
+    cell="$OUT/m$method-s$seed"
+    [ -f "$cell/steps.json" ] && continue
+    mkdir -p "$cell"
+    PYTHONPATH=".${PYTHONPATH:+:$PYTHONPATH}" "$PYTHON" - "$method" "$seed" "$cell/config.yaml" <<'PY'
+import sys, yaml
+from khepmj import config
+cfg, _ = config.load(method=int(sys.argv[1]), overrides=["world.model=planar", f"seed={sys.argv[2]}"])
+open(sys.argv[3], "w").write(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
+PY
+    "$PYTHON" scripts/env_steps.py "$cell" --marks 5M 20M --threads 1 --json "$cell/steps.json.tmp"
+    mv "$cell/steps.json.tmp" "$cell/steps.json"
+  done
+done
+echo "done: $OUT"

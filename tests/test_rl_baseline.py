@@ -1,0 +1,60 @@
+"""scripts/rl_baseline.py: PPO end to end on a tiny budget where the [rl] extra is installed (and a clear
+one-line refusal where it is not); bad input gives one line and exit code 2, with nothing written."""
+
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SCRIPT = ROOT / "scripts" / "rl_baseline.py"
+HAVE_RL = all(importlib.util.find_spec(m) is not None for m in ("torch", "stable_baselines3"))
+TINY = ["--steps", "1024", "--envs", "4", "--rollout-steps", "64", "--curve-points", "2", "--trials", "1",
+        "--max-steps", "60"]
+
+
+def rl_baseline(*args):
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    return subprocess.run([sys.executable, str(SCRIPT), *args], capture_output=True, text=True, env=env,
+                          timeout=600)
+
+
+def test_tiny_budget_end_to_end(tmp_path):
+    out = tmp_path / "ppo"
+    res = rl_baseline("--out", str(out), *TINY)
+    if not HAVE_RL:  # CI without torch: the script says what to install, in one line
+        assert res.returncode == 2 and res.stderr.count("\n") == 1 and "[rl] extra" in res.stderr
+        assert not out.exists()
+        return
+    assert res.returncode == 0, res.stderr
+    result = json.loads((out / "result.json").read_text())
+    curve = json.loads((out / "curve.json").read_text())
+    assert 0.0 <= result["success_rate"] <= 1.0 and len(result["per_trial"]) == 1
+    assert [p["target_env_steps"] for p in curve] == [512, 1024]
+    assert curve[-1]["env_steps"] >= 1024 and curve[0]["env_steps"] < curve[-1]["env_steps"]
+    assert result["curve"] == [[p["env_steps"], p["success_rate"]] for p in curve]
+    assert (out / "model.zip").is_file()
+    # the same command again finds the run finished and gives the same figures without training
+    again = rl_baseline("--out", str(out), *TINY)
+    assert again.returncode == 0, again.stderr
+    assert json.loads((out / "result.json").read_text())["curve"] == result["curve"]
+    other = rl_baseline("--out", str(out), *TINY[:-1], "80")
+    assert other.returncode == 2 and "max_steps" in other.stderr and other.stderr.count("\n") == 1
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["--arena", "nowhere"], "arena file nowhere not found"),
+    (["--steps", "-5"], "positive whole number"),
+    (["--steps", "lots"], "not a number of environment steps"),
+    (["--policy", "huge"], "mlp17, 64x64"),
+    (["--envs", "0"], "--envs 0"),
+])
+def test_bad_input_one_line_exit_2(tmp_path, args, needle):
+    out = tmp_path / "ppo"
+    res = rl_baseline("--out", str(out), *args)
+    assert res.returncode == 2 and res.stderr.count("\n") == 1 and needle in res.stderr, res.stderr
+    assert res.stderr.startswith("error: ") and not out.exists()
