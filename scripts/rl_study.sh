@@ -21,19 +21,24 @@ for seed in 0 1 2; do
       --seed "$seed" --arena paper --model planar
   done
 done
-# methods 2 and 8 as the paper study runs them (planar robot, its configs), replayed and counted
+# methods 2 and 8 as the paper study runs them (planar robot, its configs), replayed and counted; where the
+# study has the cell, its log.csv checks the replay generation by generation
 for method in 2 8; do
   for seed in 0 1 2; do
     cell="$OUT/m$method-s$seed"
     [ -f "$cell/steps.json" ] && continue
     mkdir -p "$cell"
-    PYTHONPATH=".${PYTHONPATH:+:$PYTHONPATH}" "$PYTHON" - "$method" "$seed" "$cell/config.yaml" <<'PY'
+    src="studies/paper/m$method-s$seed"
+    if [ ! -f "$src/log.csv" ]; then
+      src="$cell"
+      PYTHONPATH=".${PYTHONPATH:+:$PYTHONPATH}" "$PYTHON" - "$method" "$seed" "$cell/config.yaml" <<'PY'
 import sys, yaml
 from khepmj import config
 cfg, _ = config.load(method=int(sys.argv[1]), overrides=["world.model=planar", f"seed={sys.argv[2]}"])
 open(sys.argv[3], "w").write(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
 PY
-    "$PYTHON" scripts/env_steps.py "$cell" --marks 5M 20M --threads 1 --json "$cell/steps.json.tmp"
+    fi
+    "$PYTHON" scripts/env_steps.py "$src" --marks 5M 20M --threads 1 --json "$cell/steps.json.tmp"
     mv "$cell/steps.json.tmp" "$cell/steps.json"
   done
 done
