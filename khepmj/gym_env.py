@@ -107,10 +107,10 @@ class KheperaGymEnv(gym.Env):
             obs = self._observation({"ir": np.zeros(N_SENSORS), "light": np.full(N_SENSORS, sensors.LIGHT_DARK),
                                      "pose": np.zeros(3)})
             return obs, 0.0, False, True, {**self._info(), "unstable": True}
-        terminated = ts.last() and ts.discount == 0.0
+        terminated = ts.last() and ts.discount == 0.0  # the goal; running out of steps is a truncation
+        truncated = ts.last() and not terminated
         self._over = ts.last()
-        return self._observation(ts.observation), float(ts.reward), terminated, ts.last() and not terminated, \
-            self._info()
+        return self._observation(ts.observation), float(ts.reward), terminated, truncated, self._info()
 
     def render(self):
         if self.render_mode is None:
