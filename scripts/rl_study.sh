@@ -5,7 +5,9 @@
 # Resumable: run it again and every finished part is skipped, a stopped PPO run goes on from its last
 # curve point. Cost, measured 2026-12-14 on 2 shared cores: PPO trains at ~8k environment steps/s on
 # one core and each test takes ~25-30 s, so one run is ~50 min and the six ~5 hours (one core); the
-# replays, ~2 min each for method 2 and ~5 min for method 8 up to 20M steps.
+# replays, 4-8 min each (method 8 up to 20M steps) on one shared core.
+# studies/paper/m2-s* must be the planar cells (main after 05245c0): the replay refuses a log it does
+# not reproduce. The method 2 and 8 counts of 2026-12-14 are already in studies/rl/m*-s*/ (skipped).
 # Needs the [rl] extra (README). Results under studies/rl/ (small JSON files; model.zip is ~100 kB).
 set -euo pipefail
 cd "$(dirname "$0")/.."
