@@ -14,6 +14,7 @@ the job's seed, the MLP never mixes rows, each simulation is its own, no solver 
 import os
 from dataclasses import dataclass, field
 
+import mujoco
 import numpy as np
 from mujoco import batch as mj_batch
 
@@ -380,6 +381,23 @@ class LockstepBatch:
             self.lamps = self.lamps[keep]
             self.goal = self.lamps[:, 0].T
         return True
+
+    def restart(self, rows, jobs: Jobs) -> None:
+        """New episodes in these rows of the active set, from these jobs' starts and noise seeds, as a
+        fresh batch would begin them (for khepmj.gym_vector, whose robots never leave the batch)."""
+        if self.lamps is not None or jobs.goal_x_mm is not None:  # the vector env's robots share the arena's lamp
+            raise ValueError("LockstepBatch.restart takes jobs without their own lamps, in a batch begun without")
+        ids = self._ids[rows]
+        m, q = self.world.model, self.world.qpos_offset
+        self._physics.reset(ids, stage=mujoco.mjtStage.mjSTAGE_NONE)
+        start = self.world.initial_states(jobs.x_mm, jobs.y_mm, jobs.heading)
+        self._qpos[ids] = start[:, q:q + m.nq]
+        self._qvel[ids] = start[:, q + m.nq:q + m.nq + m.nv]
+        self._physics.forward(ids)
+        self.ranges[rows] = self._sensordata[np.ix_(ids, self.world.rangefinder_adr)]
+        self.keys[rows] = noise.job_keys(jobs.noise_seed)
+        self.unstable[rows] = False
+        self.pose()
 
     def readings(self, step):
         """IR counts (A, 8), light readings (A, 8), motor-noise uniforms (A, 2) or None."""
