@@ -175,7 +175,7 @@ def main() -> int:
             print(f"  each model's own mean within the other's 95 % interval: "
                   f"{cell['means_within_each_others_95_interval']}")
     if args.json:
-        args.json.write_text(json.dumps({"args": vars(args) | {"json": str(args.json)}, "rows": rows,
+        args.json.write_text(json.dumps({"args": vars(args) | {"json": str(args.json), "studies": [str(p) for p in args.studies or []]}, "rows": rows,
                                          "summary": summary, "date": time.strftime("%Y-%m-%d")}, indent=1))
     return 0
 
