@@ -18,6 +18,7 @@ import numpy as np
 from khepmj.errors import KhepmjError
 from khepmj.noise import derive_seed
 from khepmj.simulator import GOAL_RADIUS_MM, BatchSimulator, Jobs
+from khepmj.tree import TreeController
 from khepmj.world import World
 
 GRID = np.arange(50.0, 1000.0, 100.0)
@@ -77,6 +78,8 @@ def success_rate(genome, world: World | None = None, trials: int = 10, seed: int
                  goal_radius_mm: float | None = None) -> dict:
     """reached / (100 x trials), the per-trial rates and the per-start-point success counts.
 
+    genome: an MLP genome or a khepmj.tree.TreeController.
+
     `evaluate(genomes, jobs) -> Outcomes` may replace the local simulator (e.g. a backend);
     the goal radius is the simulator's, else `goal_radius_mm` (default GOAL_RADIUS_MM).
     """
@@ -87,7 +90,7 @@ def success_rate(genome, world: World | None = None, trials: int = 10, seed: int
         goal_radius_mm = simulator.goal_radius_mm if simulator is not None else GOAL_RADIUS_MM
     jobs = test_jobs(world, trials, seed, goal_radius_mm=goal_radius_mm)
     run = evaluate or simulator.evaluate
-    out = run(np.atleast_2d(genome), jobs)
+    out = run(genome if isinstance(genome, TreeController) else np.atleast_2d(genome), jobs)
     reached = out.reached.reshape(trials, -1)
     return {
         "success_rate": float(reached.mean()),

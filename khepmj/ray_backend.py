@@ -18,6 +18,7 @@ from ray.exceptions import GetTimeoutError, RayActorError, RayTaskError
 
 from khepmj.errors import KhepmjError
 from khepmj.simulator import Jobs, Outcomes, SimulatorSettings
+from khepmj.tree import TreeController
 from khepmj.world import resolve_arena
 
 CHUNKS_PER_ACTOR = 1  # one big batch per actor amortises numpy's per-step cost (0.95 of local vs 0.89 at 3)
@@ -90,7 +91,7 @@ class RayBackend:
         return [np.arange(c, n_jobs, k) for c in range(k)]
 
     def evaluate(self, genomes: np.ndarray, jobs: Jobs) -> Outcomes:
-        genomes = np.asarray(genomes)
+        genomes = genomes if isinstance(genomes, TreeController) else np.asarray(genomes)
         if len(jobs) == 0:
             return Outcomes(np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=bool),
                             self.settings.max_steps)

@@ -6,8 +6,10 @@ arena from a top-down camera with the path so far as a fading trail of user geom
 and writes the step count and fitness on the frame. Frames stream into ffmpeg
 (imageio-ffmpeg's binary): H.264 yuv420p for .mp4, a per-frame palette for .gif.
 write_grid_png runs the 100-start success test and draws it (khepmj.pictures).
+A decision tree (khepmj.tree) renders as a genome does, its caption naming the rule in force.
 """
 
+import textwrap
 from pathlib import Path
 
 import imageio_ffmpeg
@@ -22,6 +24,8 @@ from khepmj.noise import derive_seed
 from khepmj.pictures import grid_figure, plan_bounds_mm, save_png
 from khepmj.protocol import success_rate, test_jobs, test_points
 from khepmj.simulator import BatchSimulator, Jobs, Outcomes
+from khepmj.tree import TreeController
+from khepmj.visits import visit
 from khepmj.world import World
 
 DEFAULT_SIZE = (480, 480)
@@ -67,10 +71,32 @@ def record(genome, world: World, starts: np.ndarray, seed: int = 0,
            simulator: BatchSimulator | None = None, max_steps: int = MAX_STEPS) -> Outcomes:
     """One run from each start (x mm, y mm, heading rad), with trajectories."""
     sim = simulator or BatchSimulator(world, max_steps=max_steps)
+    return sim.evaluate(_controllers(genome), _record_jobs(starts, seed), trajectory=True)
+
+
+def _record_jobs(starts, seed: int) -> Jobs:
     starts = np.atleast_2d(np.asarray(starts, dtype=float))
     seeds = np.array([derive_seed(seed, _SEED_ROLE, k) for k in range(len(starts))], dtype=np.uint64)
-    jobs = Jobs.make(0, starts[:, 0], starts[:, 1], starts[:, 2], seeds)
-    return sim.evaluate(np.atleast_2d(genome), jobs, trajectory=True)
+    return Jobs.make(0, starts[:, 0], starts[:, 1], starts[:, 2], seeds)
+
+
+def _controllers(genome):
+    """What BatchSimulator.evaluate takes: a tree as it is, a genome as one row."""
+    return genome if isinstance(genome, TreeController) else np.atleast_2d(genome)
+
+
+def rules_in_force(tree: TreeController, sim: BatchSimulator, starts, seed: int = 0) -> list[list[str]]:
+    """For each of record()'s runs, the rule of the tree in force at every step (the last one held
+    at the final frame): 'rule k/L: <conditions>: <action>'."""
+    jobs = _record_jobs(starts, seed)
+    run = visit(sim, tree, jobs, readings=False)
+    number = {int(k): i + 1 for i, k in enumerate(tree.leaf_ids)}
+    texts = {k: f"rule {number[k]}/{len(number)}: {tree.rule(k)}" for k in number}
+    out = []
+    for j in range(len(jobs)):
+        leaves = run.leaf[run.job == j]  # in step order
+        out.append([texts[int(k)] for k in leaves] or [""])
+    return out
 
 
 class TopDownView:
@@ -127,11 +153,13 @@ def write_video(genome, world: World, path, starts=None, max_steps: int = MAX_ST
     sim = simulator or BatchSimulator(world, max_steps=max_steps)
     view = TopDownView(world, (width, height))  # before the runs: a missing GL fails fast
     outcomes = record(genome, world, starts, seed, sim)
+    rules = rules_in_force(genome, sim, starts, seed) if isinstance(genome, TreeController) else None
     writer = _open_writer(path, (width, height), fps)
     written = 0
     try:
         for k, trajectory in enumerate(outcomes.trajectories):
-            texts = _Captions(world, sim, trajectory, k, len(outcomes))
+            texts = _Captions(world, sim, trajectory, k, len(outcomes), None if rules is None else rules[k],
+                              max(24, width // 7))
             image = None
             for step in frame_steps(len(trajectory) - 1, every):
                 image = _caption(view.frame(trajectory, step), texts.at(step))
@@ -159,16 +187,19 @@ def write_grid_png(genome, world: World, path, trials: int = 10, seed: int = 0,
     result = success_rate(genome, world, trials=trials, seed=seed, simulator=sim)
     picks = (np.arange(GRID_PATHS) * 100) // GRID_PATHS
     jobs = test_jobs(world, 1, seed, goal_radius_mm=sim.goal_radius_mm).take(picks)  # trial 0 from these points
-    paths = sim.evaluate(np.atleast_2d(genome), jobs, trajectory=True).trajectories
+    paths = sim.evaluate(_controllers(genome), jobs, trajectory=True).trajectories
     path.parent.mkdir(parents=True, exist_ok=True)
     save_png(grid_figure(world, result, paths), path)
     return result
 
 
 class _Captions:
-    """The lines written on a frame: which start, the step and the fitness so far."""
+    """The lines written on a frame: which start, the step and the fitness so far (and a tree's
+    rule in force, wrapped at `wrap` characters)."""
 
-    def __init__(self, world: World, sim: BatchSimulator, trajectory: np.ndarray, k: int, n: int):
+    def __init__(self, world: World, sim: BatchSimulator, trajectory: np.ndarray, k: int, n: int,
+                 rules: list[str] | None = None, wrap: int = 60):
+        self.rules, self.wrap = rules, wrap
         x, y, h = trajectory[0]
         self.head = f"start {k + 1}/{n} ({x:.0f}, {y:.0f}) mm {np.degrees(h):.0f} deg"
         self.dist = np.hypot(trajectory[:, 0] - world.goal_mm[0], trajectory[:, 1] - world.goal_mm[1])
@@ -178,7 +209,12 @@ class _Captions:
     def at(self, step: int) -> list[str]:
         d = self.dist[step]
         f = float(fitness(d, step, d < self.goal_radius, self.max_steps))  # as if it stopped here
-        return [self.head, f"step {step}/{self.max_steps}  fitness {f:.1f}"]
+        return [self.head, f"step {step}/{self.max_steps}  fitness {f:.1f}"] + self._rule(step)
+
+    def _rule(self, step: int) -> list[str]:
+        if self.rules is None:
+            return []
+        return textwrap.wrap(self.rules[min(step, len(self.rules) - 1)], self.wrap)
 
     def final(self, outcomes: Outcomes, k: int) -> list[str]:
         steps, f = int(outcomes.steps[k]), float(outcomes.fitness[k])

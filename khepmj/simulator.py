@@ -9,6 +9,7 @@ and runs the MLP for the whole batch in numpy between calls, on one worker proce
 core. A robot leaves the batch when it reaches the goal or runs out of steps, and stops
 costing time. A job's result depends only on the job and the world (noise is keyed by
 the job's seed, the MLP never mixes rows, each simulation is its own, no solver warm start).
+A decision-tree controller (khepmj.tree) runs in the numpy loop, wherever a genome would.
 """
 
 import os
@@ -21,6 +22,7 @@ from khepmj import controller, motion, noise, sensors
 from khepmj import native as native_lib
 from khepmj.errors import KhepmjError
 from khepmj.fitness import GOAL_RADIUS_MM, MAX_STEPS, fitness
+from khepmj.tree import TreeController
 from khepmj.workers import Workers
 from khepmj.world import World
 
@@ -196,10 +198,12 @@ class BatchSimulator:
             self.world.check_start(jobs.x_mm[i], jobs.y_mm[i])
 
     def evaluate(self, genomes, jobs: Jobs, trajectory: bool = False) -> Outcomes:
-        genomes = controller.check_genomes(genomes)
+        """genomes: MLP genomes (G, 323), or one TreeController (khepmj.tree; the numpy loop runs it)."""
+        tree = isinstance(genomes, TreeController)
+        genomes = genomes if tree else controller.check_genomes(genomes)
         self.check_jobs(genomes, jobs)
         n = len(jobs)
-        if self._native is not None:
+        if self._native is not None and not tree:
             # paths are stored for max_steps + 1 steps per job: smaller calls when asked for them
             chunk = (NATIVE_CHUNK_JOBS // 4 if trajectory else NATIVE_CHUNK_JOBS) * self.threads
             return Outcomes.concatenate([self._evaluate_native(genomes, jobs.take(slice(k, k + chunk)), trajectory)
@@ -242,8 +246,11 @@ class BatchSimulator:
         out = Outcomes.empty(n, self.max_steps, trajectory)
         if n == 0:
             return out
-        w_in, w_out = controller.split(genomes)
-        batch = LockstepBatch(self, w_in[jobs.genome], w_out[jobs.genome], jobs)
+        if isinstance(genomes, TreeController):
+            batch = LockstepBatch(self, None, None, jobs, tree=genomes)
+        else:
+            w_in, w_out = controller.split(genomes)
+            batch = LockstepBatch(self, w_in[jobs.genome], w_out[jobs.genome], jobs)
         paths = np.zeros((n, self.max_steps + 1, 3)) if trajectory else None
         if trajectory:
             paths[:, 0] = batch.pose_array()
@@ -273,15 +280,17 @@ class LockstepBatch:
     a step of only the active simulations costs less than a `mujoco.rollout` call per
     control step (which resets and reloads each robot), with bit-identical results.
     `readings` and `apply` are the two halves of a control step, for callers (such as
-    khepmj.env) that choose the wheel speeds themselves; `advance` runs the MLP between.
+    khepmj.env) that choose the wheel speeds themselves; `advance` runs the MLP between
+    (or `tree`, a khepmj.tree.TreeController, in place of the MLP: w_in and w_out None).
     """
 
-    def __init__(self, sim: BatchSimulator, w_in, w_out, jobs: Jobs):
+    def __init__(self, sim: BatchSimulator, w_in, w_out, jobs: Jobs, tree: TreeController | None = None):
         self.sim = sim
         self.world = sim.world
         m = self.world.model
         self.index = np.arange(len(jobs))
         self.w_in, self.w_out = w_in, w_out
+        self.tree = tree
         self.keys = noise.job_keys(jobs.noise_seed)
         self._physics = mj_batch.Batch(m, nsim=len(jobs), nthread=1)
         self._qpos, self._qvel = self._physics.bind("qpos"), self._physics.bind("qvel")
@@ -335,7 +344,8 @@ class LockstepBatch:
         if not keep.any():
             return False
         for name in ("index", "_ids", "w_in", "w_out", "keys", "ranges", "x", "y", "heading", "unstable"):
-            setattr(self, name, getattr(self, name)[keep])
+            if getattr(self, name) is not None:  # a tree's batch has no weights
+                setattr(self, name, getattr(self, name)[keep])
         return True
 
     def readings(self, step):
@@ -346,6 +356,9 @@ class LockstepBatch:
 
     def advance(self, step):
         ir, light, motor_u = self.readings(step)
+        if self.tree is not None:
+            self.apply(controller.wheel_speeds(self.tree.actions(ir, light), motor_u))
+            return
         out = controller.outputs(self.w_in, self.w_out, controller.inputs(ir, light))
         self.apply(controller.wheel_speeds(controller.actions(out), motor_u))
 

@@ -1,5 +1,9 @@
 #!/usr/bin/env python3
-"""Success rate of a run's best controller from the paper's 100 test start points."""
+"""Success rate of a run's best controller from the paper's 100 test start points.
+
+SOURCE may also be a decision tree (tree.npz from scripts/explain.py): it runs in the
+evaluator's numpy loop, in the arena and robot model it was distilled in unless told.
+"""
 
 import argparse
 import json
@@ -13,7 +17,7 @@ from khepmj.cli import run  # noqa: E402
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("source", type=Path, help="a run folder, or a controller .npz (key 'genome')")
+    p.add_argument("source", type=Path, help="a run folder, a controller .npz (key 'genome') or a tree.npz")
     p.add_argument("--trials", type=int, default=10, help="runs from every start point (paper: 10)")
     p.add_argument("--json", type=Path, help="also write the results here")
     p.add_argument("--arena", help="arena file (default: the run's)")
@@ -31,11 +35,14 @@ def main(argv=None):
     from khepmj.errors import KhepmjError
     from khepmj.protocol import success_rate
     from khepmj.runs import RunDir
+    from khepmj.tree import is_tree_file
+    from khepmj.tree import load as load_tree
     from khepmj.world import World
 
     if args.trials < 1:
         raise KhepmjError(f"--trials {args.trials}: must be at least 1")
     arena, max_steps, goal, noise, occl, model = args.arena, 2000, 50.0, True, False, args.model
+    tree = False
     if args.source.is_dir():
         rundir = RunDir.open(args.source)
         cfg = rundir.config()
@@ -48,12 +55,16 @@ def main(argv=None):
     elif args.source.is_file():
         try:
             with np.load(args.source, allow_pickle=False) as a:
-                genome = a["genome"]
+                tree = isinstance(a, np.lib.npyio.NpzFile) and is_tree_file(a.files)
+                genome = None if tree else a["genome"]
         except (OSError, ValueError, KeyError):
-            raise KhepmjError(f"{args.source}: not a controller .npz with a 'genome' array") from None
+            raise KhepmjError(f"{args.source}: not a controller .npz with a 'genome' array, nor a tree.npz") from None
+        if tree:
+            genome = load_tree(args.source)
+            arena, model = arena or genome.arena or None, model or genome.model or None
     else:
         raise KhepmjError(f"{args.source}: no such run folder or controller file")
-    genome = check_genomes(genome)[0]
+    genome = genome if tree else check_genomes(genome)[0]
     world = World(arena, model=model or "wheeled")
     settings = SimulatorSettings(str(world.arena_path), max_steps, goal, noise, occl, world.robot_model)
     backend = make_backend(args.backend, settings,

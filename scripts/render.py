@@ -5,8 +5,10 @@
   python scripts/render.py runs/NAME --out a.mp4 --starts "250,700,0; 800,200,1.57"
   python scripts/render.py runs/NAME --grid-png grid.png --trials 10
 
-SOURCE is a run folder (best.npz, and config.yaml for the arena and max_steps) or an
-.npz file with the key `genome`. Headings are in radians (0 = +x, counter-clockwise).
+SOURCE is a run folder (best.npz, and config.yaml for the arena and max_steps), an
+.npz file with the key `genome`, or a decision tree (tree.npz from scripts/explain.py: the
+caption names the rule in force; arena and model are the tree's unless given). Headings
+are in radians (0 = +x, counter-clockwise).
 """
 
 import argparse
@@ -41,6 +43,8 @@ from khepmj.controller import check_genomes  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 from khepmj.fitness import MAX_STEPS  # noqa: E402
 from khepmj.simulator import BatchSimulator  # noqa: E402
+from khepmj.tree import is_tree_file  # noqa: E402
+from khepmj.tree import load as load_tree  # noqa: E402
 from khepmj.world import World  # noqa: E402
 
 
@@ -65,8 +69,8 @@ def parse_args(argv=None) -> argparse.Namespace:
     return p.parse_args(argv)
 
 
-def load_source(source: str) -> tuple[np.ndarray, dict]:
-    """The genome, and the run's config (empty for a bare .npz)."""
+def load_source(source: str) -> tuple:
+    """The genome (or a tree), and the run's config (empty for a bare .npz; a tree's arena and model)."""
     path = Path(source)
     config: dict = {}
     if path.is_dir():
@@ -90,6 +94,13 @@ def load_source(source: str) -> tuple[np.ndarray, dict]:
     if not isinstance(npz, np.lib.npyio.NpzFile):
         raise KhepmjError(f"{path}: an .npy array, not an .npz file with the key 'genome'")
     with npz:
+        if is_tree_file(npz.files):
+            tree = load_tree(path)
+            if tree.arena:
+                config["arena"] = tree.arena
+            if tree.model:
+                config["world"] = {"model": tree.model}
+            return tree, config
         if "genome" not in npz.files:
             raise KhepmjError(f"{path} has no key 'genome' (keys: {', '.join(npz.files) or 'none'})")
         genome = npz["genome"]
