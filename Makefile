@@ -7,8 +7,8 @@ demo:  ## set up, then run method 2 at the paper's sizes on the planar robot, wi
 	$(PYTHON) -m pip install -q -e .
 	$(PYTHON) scripts/coevolve.py --method 2 --preset demo
 
-test:  ## set up, then run the whole test suite
-	$(PYTHON) -m pip install -q -e ".[test,ray]"
+test:  ## set up (with the ray and explain extras), then run the whole test suite
+	$(PYTHON) -m pip install -q -e ".[test,ray,explain]"
 	$(PYTHON) -m ruff check .
 	MUJOCO_GL=$${MUJOCO_GL:-egl} $(PYTHON) -m pytest -q
 

@@ -159,3 +159,16 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, args, message):
     assert res.returncode == 2
     assert len(res.stderr.strip().splitlines()) == 1 and message in res.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_render_takes_a_tree_npz(tmp_path):
+    import imageio.v3 as iio
+
+    tree = small_tree()
+    TreeController(tree.feature, tree.threshold, tree.children, tree.action, "corner", "planar").save(
+        tmp_path / "tree.npz")
+    done = subprocess.run([sys.executable, str(ROOT / "scripts" / "render.py"), str(tmp_path / "tree.npz"),
+                           "--out", str(tmp_path / "t.gif"), "--size", "64x64", "--starts", "1", "--steps", "6",
+                           "--every", "3"], capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 0, done.stderr
+    assert iio.imread(tmp_path / "t.gif", index=None).shape[0] == 3 + 15  # steps 0, 3, 6; 0.5 s held
