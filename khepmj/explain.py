@@ -29,6 +29,8 @@ RANDOM_STARTS = 100        # random free starts per round, beside the 100 test s
 STATES_PER_ROUND = 100_000  # a round adds at most this many states (a random sample), so fits stay quick
 TOLERANCE = 0.05           # a tree "matches" when its success rate is within 5 points of the MLP's
 MAX_DEPTH = 10             # the depth search stops here
+# tab10 without its brown and grey, which are the obstacles' and the floor's colours
+RULE_COLOURS = ("C0", "C1", "C2", "C3", "C4", "C6", "C8", "C9", "black", "navy", "lime", "teal")
 _SEED_ROLE = 7_201         # training episodes' noise seeds and starts (the test uses 7_001)
 
 
@@ -163,27 +165,39 @@ def rules_text(report: dict, source: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def rules_figure(world, report: dict, run: Visits, trials_shown: int = 1):
+def rules_figure(world, report: dict, run: Visits, trials_shown: int = 1, shown_rules: int = 10):
     """The arena coloured by the rule in force along the tree's test paths (the first trials),
-    beside the share of control steps each rule holds."""
+    beside the share of control steps each rule holds: the `shown_rules` most used rules that
+    hold 1 % or more each, the others together in grey."""
     from matplotlib.figure import Figure
 
     from khepmj.pictures import draw_arena
 
-    figure = Figure(figsize=(11, 5.2), dpi=100)
+    figure = Figure(figsize=(11, 5.2), dpi=80)
     ax, bars = figure.add_subplot(1, 2, 1), figure.add_subplot(1, 2, 2)
     draw_arena(ax, world)
-    colours = [f"C{i % 10}" for i in range(len(report["rules"]))]
-    shown = run.job < 100 * trials_shown  # protocol's jobs are trial-major
-    for r, colour in zip(report["rules"], colours):
-        at = shown & (run.leaf == r["node"])
-        ax.scatter(run.pose[at, 0], run.pose[at, 1], s=1.5, color=colour, zorder=2, linewidths=0)
+    rules = report["rules"]
+    by_use = np.argsort([-r["share"] for r in rules], kind="stable")[:shown_rules]
+    top = sorted(int(i) for i in by_use if rules[i]["share"] >= 0.01)  # in rule order
+    colour = {rules[i]["node"]: RULE_COLOURS[k % len(RULE_COLOURS)] for k, i in enumerate(top)}
+    shown = (run.job < 100 * trials_shown) & (run.step % 3 == 0)  # protocol's jobs are trial-major; 15 mm apart
+    others = shown & ~np.isin(run.leaf, list(colour))
+    ax.scatter(run.pose[others, 0], run.pose[others, 1], s=1.5, color="dimgrey", zorder=2, linewidths=0)
+    for node in sorted(colour, key=lambda n: -next(r["share"] for r in rules if r["node"] == n)):  # rare on top
+        at = shown & (run.leaf == node)
+        ax.scatter(run.pose[at, 0], run.pose[at, 1], s=1.5, color=colour[node], zorder=2, linewidths=0)
     ax.set_title(f"rule in force along the tree's paths ({trials_shown} trial x 100 starts)", fontsize=10)
-    names = [f"rule {r['rule']}: {r['action']}" for r in report["rules"]]
-    bars.barh(names[::-1], [100 * r["share"] for r in report["rules"]][::-1], color=colours[::-1])
+    names = [f"rule {rules[i]['rule']}: {rules[i]['action']}" for i in top]
+    shares = [100 * rules[i]["share"] for i in top]
+    rest = [r for k, r in enumerate(rules) if k not in top]
+    if rest:
+        names.append(f"{len(rest)} other rules")
+        shares.append(100 * sum(r["share"] for r in rest))
+    bars.barh(names[::-1], shares[::-1], color=([colour[rules[i]["node"]] for i in top] + ["dimgrey"] * bool(rest))
+              [::-1])
     bars.set_xlabel("share of the tree's control steps (%)")
     bars.set_title(f"depth {report['depth']}, {report['leaves']} rules: success {100 * report['tree_success_rate']:.1f}"
-                   f" % (MLP {100 * report['mlp_success_rate']:.1f} %), agreement {100 * report['agreement']:.1f} %",
-                   fontsize=10)
+                   f" % (MLP {100 * report['mlp_success_rate']:.1f} %)\nagreement with the MLP "
+                   f"{100 * report['agreement']:.1f} % of the tree's steps", fontsize=10)
     figure.tight_layout()
     return figure
