@@ -50,7 +50,7 @@ from khepmj.world import World  # noqa: E402
 
 def parse_args(argv=None) -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("source", help="a run folder holding best.npz, or a controller .npz")
+    p.add_argument("source", help="a run folder holding best.npz, a controller .npz, or a tree.npz")
     p.add_argument("--out", help="video file: .mp4 (H.264) or .gif")
     p.add_argument("--grid-png", help="picture of the 100-start success test: .png")
     p.add_argument("--arena", help="arena file or name (default: the run's, else paper)")
