@@ -3,7 +3,11 @@
 
 --lamps N tests N lamp positions spread over each arena's free space (the arena's own first),
 each from the 100 starts; --arena repeated tests several layouts (e.g. held out from evolution).
-The JSON then gives the rate per lamp, per arena and overall; --png draws each arena's test."""
+The JSON then gives the rate per lamp, per arena and overall; --png draws each arena's test.
+
+SOURCE may also be a decision tree (tree.npz from scripts/explain.py): it runs in the
+evaluator's numpy loop, in the arena and robot model it was distilled in unless told.
+"""
 
 import argparse
 import json
@@ -17,7 +21,7 @@ from khepmj.cli import run  # noqa: E402
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("source", type=Path, help="a run folder, or a controller .npz (key 'genome')")
+    p.add_argument("source", type=Path, help="a run folder, a controller .npz (key 'genome') or a tree.npz")
     p.add_argument("--trials", type=int, default=10, help="runs from every start point (paper: 10)")
     p.add_argument("--json", type=Path, help="also write the results here")
     p.add_argument("--arena", action="append", help="arena file (default: the run's first); repeat it to "
@@ -40,6 +44,8 @@ def main(argv=None):
     from khepmj.layouts import load_worlds
     from khepmj.protocol import success_rate
     from khepmj.runs import RunDir
+    from khepmj.tree import is_tree_file
+    from khepmj.tree import load as load_tree
 
     if args.trials < 1:
         raise KhepmjError(f"--trials {args.trials}: must be at least 1")
@@ -48,6 +54,7 @@ def main(argv=None):
     if args.png is not None and args.png.suffix.lower() != ".png":
         raise KhepmjError(f"--png {args.png}: give a name ending in .png")
     arena, max_steps, goal, noise, occl, model = args.arena, 2000, 50.0, True, False, args.model
+    tree = False
     if args.source.is_dir():
         rundir = RunDir.open(args.source)
         cfg = rundir.config()
@@ -60,12 +67,16 @@ def main(argv=None):
     elif args.source.is_file():
         try:
             with np.load(args.source, allow_pickle=False) as a:
-                genome = a["genome"]
+                tree = isinstance(a, np.lib.npyio.NpzFile) and is_tree_file(a.files)
+                genome = None if tree else a["genome"]
         except (OSError, ValueError, KeyError):
-            raise KhepmjError(f"{args.source}: not a controller .npz with a 'genome' array") from None
+            raise KhepmjError(f"{args.source}: not a controller .npz with a 'genome' array, nor a tree.npz") from None
+        if tree:
+            genome = load_tree(args.source)
+            arena, model = arena or ([genome.arena] if genome.arena else None), model or genome.model or None
     else:
         raise KhepmjError(f"{args.source}: no such run folder or controller file")
-    genome = check_genomes(genome)[0]
+    genome = genome if tree else check_genomes(genome)[0]
     worlds = load_worlds(arena or [None], model or "wheeled")
     if args.lamps is not None or len(worlds) > 1:
         return _generalisation(args, genome, worlds, max_steps, goal, noise, occl)
