@@ -7,7 +7,8 @@ demo:  ## set up, then run method 2 at the paper's sizes on the planar robot, wi
 	$(PYTHON) -m pip install -q -e .
 	$(PYTHON) scripts/coevolve.py --method 2 --preset demo
 
-test:  ## set up (the ray, explain and rl extras; .[rl] pulls torch: install a CPU build first, README), then run the whole test suite
+test:  ## set up (the ray, explain and rl extras; torch 2.13.0 where none is installed: README), then run the whole test suite
+	$(PYTHON) -c "import torch" 2>/dev/null || $(PYTHON) -m pip install -q torch==2.13.0
 	$(PYTHON) -m pip install -q -e ".[test,ray,explain,rl]"
 	$(PYTHON) -m ruff check .
 	MUJOCO_GL=$${MUJOCO_GL:-egl} $(PYTHON) -m pytest -q
