@@ -123,11 +123,19 @@ class RunDir:
             raise KhepmjError(f"{path}: unreadable checkpoint ({exc})") from None
 
     def truncate(self, generations: int) -> None:
-        """Drop log and pattern rows past the checkpoint (a kill between the two writes)."""
+        """Drop log and pattern rows past the checkpoint (a kill between the two writes).
+
+        Refuses a log that lacks rows before the checkpoint (log.csv replaced by an older copy, for
+        example by a checkout, while checkpoint.npz went on): resuming would leave a log with a
+        hole, and every figure read off it wrong."""
         for name in (LOG, PATTERNS):
             path = self.path / name
             lines = path.read_text().splitlines(keepends=True)
             kept = [lines[0]] + [ln for ln in lines[1:] if int(ln.split(",", 1)[0]) < generations]
+            if name == LOG and [int(ln.split(",", 1)[0]) for ln in kept[1:]] != list(range(generations)):
+                raise KhepmjError(f"{path}: holds {len(kept) - 1} of the {generations} generations before "
+                                  f"{CHECKPOINT} (the log was replaced or cut): the run cannot resume "
+                                  f"with a complete log; start it again in a new folder")
             if len(kept) != len(lines):
                 atomic_write(path, "".join(kept).encode())
 

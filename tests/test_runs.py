@@ -145,3 +145,18 @@ def test_the_demo_preset_learns_at_a_reduced_size(tmp_path):
     assert float(rows[-1]["reached_fraction"]) > 0
     assert (out / "best.mp4").stat().st_size > 0 and f"{out / 'best.mp4'}:" in r.stderr
     assert "the paper's full-size run: python scripts/coevolve.py --method 2" in r.stderr
+
+
+def test_a_log_with_a_hole_is_not_resumed(reference, tmp_path):
+    """log.csv put back to an older copy (a checkout) while checkpoint.npz went on: resuming would
+    leave generations missing from the log, so it is refused, naming the file, and nothing changes."""
+    import shutil
+
+    out = tmp_path / "hole"
+    shutil.copytree(reference, out)
+    lines = (out / "log.csv").read_text().splitlines(keepends=True)
+    (out / "log.csv").write_text(lines[0] + "".join(lines[3:]))
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    r = _run(["--resume", str(out), "--generations", "6", "--no-progress"])
+    assert "log.csv: holds 3 of the 5 generations" in _one_line_error(r)
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
