@@ -309,7 +309,7 @@ class Evolution:
         archive, born, defeated = hall_of_fame.admit(
             state.archive, state.archive_born, defeated, state.patterns[order],
             hall_of_fame.defeated_fraction(defeated1, unstable1)[order], state.generation, co.archive_entries,
-            co.archive_size, co.archive_min_distance_mm, co.archive_leaves)
+            co.archive_size, co.archive_min_distance_mm, co.archive_leaves, self.space.distances_to)
         return {"archive": archive, "archive_born": born, "archive_defeated": defeated}
 
     # -- 4. robots evolve -------------------------------------------------------------
@@ -333,7 +333,7 @@ class Evolution:
             "best_selection": float(score[best]),
             "pattern_best": float(difficulty_sum.min()),
             "pattern_mean": float(difficulty_sum.mean()),
-            "pattern_spread_mm": spread_mm(evaluated),
+            "pattern_spread_mm": self.space.spread_mm(evaluated) if self.space is not None else spread_mm(evaluated),
             "reached_fraction": float(reached),
             "unstable": unstable,
             "archive_size": len(state.archive),

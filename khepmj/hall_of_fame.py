@@ -46,16 +46,20 @@ def sample(size: int, k: int, seed: int, generation: int) -> np.ndarray:
 
 def admit(archive: np.ndarray, born: np.ndarray, defeated: np.ndarray, candidates: np.ndarray,
           candidate_defeated: np.ndarray, generation: int, entries: int, max_size: int,
-          min_distance_mm: float, leaves: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+          min_distance_mm: float, leaves: str, distance=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The archive after up to `entries` candidates (best first) enter, each at least min_distance_mm
     from every entry; a full archive first loses its oldest entry, or (leaves: solved) the one
-    that defeated the fewest robots when last faced (ties: the oldest)."""
+    that defeated the fewest robots when last faced (ties: the oldest).
+
+    distance(archive, pattern) -> (n,) mm is the run's pattern distance (PatternSpace.distances_to:
+    a lamp and an arena count, as in sharing); default: between the starts."""
+    distance = distance or (lambda a, p: np.hypot(*(a[:, :2] - p[:2]).T))
     archive, born, defeated = archive.copy(), born.copy(), defeated.copy()
     admitted = 0
     for pattern, frac in zip(candidates, candidate_defeated):
         if admitted == entries:
             break
-        if len(archive) and np.hypot(*(archive[:, :2] - pattern[:2]).T).min() < min_distance_mm:
+        if len(archive) and distance(archive, pattern).min() < min_distance_mm:
             continue
         if len(archive) >= max_size:
             keys = (np.arange(len(archive)), born) if leaves == "oldest" else (np.arange(len(archive)), born, defeated)

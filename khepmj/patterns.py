@@ -122,6 +122,27 @@ class PatternSpace:
             d = np.where(arena[:, None] == arena[None, :], d, np.inf)
         return d
 
+    def distances_to(self, patterns: np.ndarray, pattern: np.ndarray) -> np.ndarray:
+        """(n,) distances in mm from each of `patterns` to one `pattern`, as `distances` measures them."""
+        d = np.hypot(*(patterns[:, :2] - pattern[:2]).T)
+        if self.any_goal:
+            d = np.maximum(d, np.hypot(*(patterns[:, LAMP] - pattern[LAMP]).T))
+        if self.several:
+            d = np.where(self.arena_of(patterns) == self.arena_of(pattern[None])[0], d, np.inf)
+        return d
+
+    def spread_mm(self, patterns: np.ndarray) -> float:
+        """Mean distance between two patterns set in the same arena (0 when all set one problem, as
+        in the paper's Fig. 8); for the paper's patterns the mean distance between two starts."""
+        m = len(patterns)
+        if m < 2:
+            return 0.0
+        d = self.distances(patterns)
+        if not self.several:
+            return float(d.sum() / (m * (m - 1)))
+        pairs = np.isfinite(d) & ~np.eye(m, dtype=bool)
+        return float(d[pairs].mean()) if pairs.any() else 0.0
+
     def job_columns(self, patterns: np.ndarray) -> dict:
         """Jobs.make's keyword arguments for these patterns' lamps and arenas (none for the paper's)."""
         out = {}

@@ -127,7 +127,7 @@ def main(argv=None):
     finally:
         progress.close()
         backend.close()
-    video = finish(cfg, world, rundir, state, args.video or cfg.run.video, plots)
+    video = finish(cfg, worlds, rundir, state, args.video or cfg.run.video, plots)
     print(f"done: best fitness {state.best_fitness:.2f} after {state.generation} generations "
           f"({time.perf_counter() - t0:.1f} s); results in {rundir.path}", file=sys.stderr)
     look = [("evolution.png", "best and mean fitness over the generations (the paper's Fig. 6/7)"),
@@ -141,9 +141,15 @@ def main(argv=None):
     return 0
 
 
-def finish(cfg, world, rundir, state, video, plots):
+def grid_names(worlds) -> list[str]:
+    """grid.png for the first arena; grid-N-NAME.png for arena N (from 2) of a run with several."""
+    return ["grid.png"] + [f"grid-{i + 1}-{Path(w.arena_path).stem}.png" for i, w in enumerate(worlds) if i > 0]
+
+
+def finish(cfg, worlds, rundir, state, video, plots):
     import numpy as np
 
+    world = worlds[0]
     log = rundir.log()
     title = f"method {cfg.method}"
     plots.evolution_curve(log, rundir.path / "evolution.png", title)
@@ -158,16 +164,20 @@ def finish(cfg, world, rundir, state, video, plots):
         from khepmj.backends import SimulatorSettings
 
         ev = cfg.evaluation
-        sim = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise,
-                                ev.occlusion, cfg.world.model).build(cfg.run.threads, world)
+        arenas = cfg.arenas or [cfg.arena]
+        sims = [SimulatorSettings(a, ev.max_steps, ev.goal_radius_mm, ev.noise, ev.occlusion,
+                                  cfg.world.model).build(cfg.run.threads, w) for a, w in zip(arenas, worlds)]
+        sim = sims[0]
         if cfg.run.grid_png:
-            # an any-goal run is tested on GRID_LAMPS lamps spread over its (first) arena
+            # an any-goal run is tested on GRID_LAMPS lamps spread over each arena
             lamps = GRID_LAMPS if cfg.patterns.any_goal else None
-            res = render.write_grid_png(state.best, world, rundir.path / "grid.png",
-                                        trials=cfg.run.grid_trials, seed=cfg.seed, simulator=sim, lamps=lamps)
-            print(f"success rate of the best controller: {res['success_rate']:.2f} "
-                  f"({cfg.run.grid_trials} trials{f' x {lamps} lamps' if lamps else ''}; "
-                  "scripts/evaluate.py for the paper's 10)", file=sys.stderr)
+            for w, s, name in zip(worlds, sims, grid_names(worlds)):
+                res = render.write_grid_png(state.best, w, rundir.path / name, trials=cfg.run.grid_trials,
+                                            seed=cfg.seed, simulator=s, lamps=lamps)
+                on = f" on {Path(w.arena_path).stem}" if len(worlds) > 1 else ""
+                print(f"success rate of the best controller{on}: {res['success_rate']:.2f} "
+                      f"({cfg.run.grid_trials} trials{f' x {lamps} lamps' if lamps else ''}; "
+                      "scripts/evaluate.py for the paper's 10)", file=sys.stderr)
         if video:
             r = cfg.run
             render.write_video(state.best, world, rundir.path / "best.mp4", starts=r.video_starts,

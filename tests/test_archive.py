@@ -124,6 +124,30 @@ def test_archive_solved_entries_leave_first():
     assert a[:, 0].tolist() == [100, 500, 700], "the least defeating, oldest among equals, left"
 
 
+def test_archive_measures_a_pattern_with_its_lamp_and_arena():
+    """Any goal, several arenas: a start near an entry's start is a new problem when its lamp is far
+    or its arena another (the sharing distance, khepmj.patterns), and the log's spread says so."""
+    from khepmj.patterns import PatternSpace
+    from khepmj.world import World
+
+    space = PatternSpace([World("empty"), World("open")], any_goal=True)
+    entry = np.array([[200, 200, 0, 800, 800, 0]], float)
+    near = [[210, 200, 0, 810, 800, 0]]
+    far_lamp, other_arena = [[210, 200, 0, 200, 800, 0]], [[210, 200, 0, 810, 800, 1]]
+    one = (np.zeros(1, np.int64), np.ones(1))
+    for cand, enters in ((near, False), (far_lamp, True), (other_arena, True)):
+        a, _, _ = hall_of_fame.admit(entry, *one, np.array(cand, float), np.ones(1), 1, 1, 5, 50.0, "oldest",
+                                     space.distances_to)
+        assert len(a) == 1 + enters, cand
+    a, _, _ = _admit(entry, *one, far_lamp, [1.0], 1)  # the default compares starts only
+    assert len(a) == 1
+    pats = np.array(entry.tolist() + far_lamp + other_arena, float)
+    assert space.spread_mm(pats) == pytest.approx(600.0), "the one same-arena pair: lamps 600 mm apart"
+    paper = PatternSpace(World("empty"))
+    from khepmj.coevolution import spread_mm
+    assert paper.spread_mm(pats[:, :3]) == spread_mm(pats[:, :3])
+
+
 def test_archive_sample_is_reproducible_from_seed_and_generation():
     s = hall_of_fame.sample(20, 3, seed=7, generation=11)
     np.testing.assert_array_equal(s, hall_of_fame.sample(20, 3, seed=7, generation=11))

@@ -195,3 +195,12 @@ def test_two_arenas_on_ray_are_the_local_answer(rng):
         ray.shutdown()
     np.testing.assert_array_equal(got.final_distance_mm, want.final_distance_mm)
     np.testing.assert_array_equal(got.steps, want.steps)
+
+
+def test_a_run_on_two_arenas_draws_a_grid_for_each(tmp_path):
+    out = tmp_path / "grids"
+    assert TWO[-2:] == ["--set", "run.grid_png=false"]
+    r = _run(COEVOLVE + TWO[:-2] + ["--set", "run.grid_trials=1", "--generations", "1", "--out", str(out)])
+    assert r.returncode == 0, r.stderr
+    assert (out / "grid.png").stat().st_size > 0 and (out / "grid-2-empty.png").stat().st_size > 0
+    assert "on paper:" in r.stderr and "on empty:" in r.stderr
