@@ -192,14 +192,8 @@ def run_policy(sim: BatchSimulator, jobs: Jobs, policy, pose: bool = False) -> O
     if n == 0:
         return out
     batch = _idle_batch(sim, jobs)
-    step = 0
-    while True:
-        done = batch.finished(step, sim.goal_radius_mm, sim.max_steps)
-        if done.any():
-            batch.record(done, out, step, None)
-            if not batch.compact(~done):
-                return out
+    for step in batch.episodes(out):
         ir, light, motor_u = batch.readings(step)
         action = np.asarray(policy(observe(ir, light, batch.pose_array() if pose else None)), dtype=np.int64)
         batch.apply(controller.wheel_speeds(action.reshape(-1), motor_u))
-        step += 1
+    return out

@@ -182,19 +182,8 @@ class BatchSimulator:
             w_in, w_out = controller.split(genomes)
             batch = LockstepBatch(self, w_in[jobs.genome], w_out[jobs.genome], jobs)
         paths = np.zeros((n, self.max_steps + 1, 3)) if trajectory else None
-        if trajectory:
-            paths[:, 0] = batch.pose_array()
-        step = 0
-        while True:
-            done = batch.finished(step, self.goal_radius_mm, self.max_steps)
-            if done.any():
-                batch.record(done, out, step, paths)
-                if not batch.compact(~done):
-                    break
+        for step in batch.episodes(out, paths):
             batch.advance(step)
-            step += 1
-            if trajectory:
-                paths[batch.index, step] = batch.pose_array()
         return out
 
 
@@ -262,6 +251,24 @@ class LockstepBatch:
     def finished(self, step, goal_radius, max_steps):
         self.dist = self.distance()
         return self.unstable | (self.dist < goal_radius) | (step >= max_steps)
+
+    def episodes(self, out: Outcomes, paths: np.ndarray | None = None):
+        """The lockstep loop: yields each control step while robots run; the caller moves the active
+        robots one step (advance, or readings then apply) before the next. Robots that finish are
+        recorded into `out` (and their poses so far into `paths`, (n, max_steps + 1, 3)) and leave."""
+        step = 0
+        if paths is not None:
+            paths[self.index, 0] = self.pose_array()
+        while True:
+            done = self.finished(step, self.sim.goal_radius_mm, self.sim.max_steps)
+            if done.any():
+                self.record(done, out, step, paths)
+                if not self.compact(~done):
+                    return
+            yield step
+            step += 1
+            if paths is not None:
+                paths[self.index, step] = self.pose_array()
 
     def record(self, done, out: Outcomes, step, paths):
         idx = self.index[done]

@@ -53,13 +53,7 @@ def visit(sim: BatchSimulator, driver, jobs: Jobs, teacher=None, readings: bool 
     if n:
         batch = LockstepBatch(sim, None if w_in is None else w_in[jobs.genome],
                               None if w_out is None else w_out[jobs.genome], jobs, tree=tree)
-        step = 0
-        while True:
-            done = batch.finished(step, sim.goal_radius_mm, sim.max_steps)
-            if done.any():
-                batch.record(done, out, step, None)
-                if not batch.compact(~done):
-                    break
+        for step in batch.episodes(out):
             ir, light, motor_u = batch.readings(step)
             taught = None
             if batch.w_in is not None:
@@ -69,7 +63,6 @@ def visit(sim: BatchSimulator, driver, jobs: Jobs, teacher=None, readings: bool 
             rows.append((batch.index.copy(), np.full(len(action), step), batch.pose_array(), action, taught, leaf,
                          ir if readings else None, light if readings else None))
             batch.apply(controller.wheel_speeds(action, motor_u))  # as LockstepBatch.advance
-            step += 1
     return Visits(*(_stack([r[i] for r in rows]) for i in range(8)), outcomes=out)
 
 
