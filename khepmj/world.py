@@ -12,10 +12,9 @@ import mujoco
 import numpy as np
 from dm_control import mjcf
 
-from khepmj import motion
+from khepmj import geometry, motion
 from khepmj.errors import KhepmjError
 from khepmj.fitness import GOAL_RADIUS_MM
-from khepmj.geometry import Footprints
 
 ROOT = Path(__file__).resolve().parent.parent
 ROBOT_XML = ROOT / "models" / "khepera.xml"
@@ -102,8 +101,8 @@ class World:
         self._evaluator_model = None
         self._read_robot()
         self._read_lamps()
-        self.footprints = _footprints(self.model, self._robot_bodies, self.arena_path)
-        self._grid_origin, self._inside = _enclosed_cells(self.footprints, self.arena_path)
+        self.footprints = geometry.footprints_of(self.model, self._robot_bodies, self.arena_path)
+        self._grid_origin, self._inside = geometry.enclosed_cells(self.footprints, self.arena_path, GRID_MM)
         self._check_free_space()
         self._visual_rgba = self._hide_visual_geoms(self.model)
         self._render_model = None
@@ -432,87 +431,3 @@ def _root_is(m, body: int, root: int) -> bool:
     while body not in (0, root):
         body = int(m.body_parentid[body])
     return body == root
-
-
-def _footprints(m, robot_bodies, arena_path) -> Footprints:
-    boxes, discs = [], []
-    data = mujoco.MjData(m)
-    mujoco.mj_kinematics(m, data)  # the static geoms' world poses
-    for g in range(m.ngeom):
-        if int(m.geom_bodyid[g]) in robot_bodies or m.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE:
-            continue
-        if m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0:
-            continue  # purely visual
-        name = m.geom(g).name or f"geom {g}"
-        kind = int(m.geom_type[g])
-        pos = data.geom_xpos[g][:2].copy()
-        mat = data.geom_xmat[g].reshape(3, 3)
-        zaxis, yaw = mat[:, 2], float(np.arctan2(mat[1, 0], mat[0, 0]))
-        if kind == mujoco.mjtGeom.mjGEOM_SPHERE:
-            discs.append((pos, m.geom_size[g][0], name))
-            continue
-        if kind not in (mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_CYLINDER):
-            shape = mujoco.mjtGeom(kind).name.removeprefix("mjGEOM_").lower()
-            raise KhepmjError(f"arena file {arena_path}: obstacle '{name}' is a {shape}; "
-                              "obstacles must be boxes, cylinders or spheres")
-        if abs(zaxis[2]) < 0.999:
-            raise KhepmjError(
-                f"arena file {arena_path}: obstacle '{name}' is tilted; "
-                "boxes and cylinders must stand upright"
-            )
-        if kind == mujoco.mjtGeom.mjGEOM_BOX:
-            boxes.append((pos, m.geom_size[g][:2], yaw, name))
-        else:
-            discs.append((pos, m.geom_size[g][0], name))
-    mm = 1000.0
-    return Footprints(
-        box_centre=np.array([b[0] for b in boxes]).reshape(-1, 2) * mm,
-        box_half=np.array([b[1] for b in boxes]).reshape(-1, 2) * mm,
-        box_yaw=np.array([b[2] for b in boxes], dtype=float),
-        box_names=tuple(b[3] for b in boxes),
-        disc_centre=np.array([d[0] for d in discs]).reshape(-1, 2) * mm,
-        disc_radius=np.array([d[1] for d in discs], dtype=float) * mm,
-        disc_names=tuple(d[2] for d in discs),
-    )
-
-
-def _enclosed_cells(fp: Footprints, arena_path):
-    """Grid cells the walls enclose: those not reachable from outside the arena."""
-    extent = [np.inf, np.inf, -np.inf, -np.inf]
-    for c, h in zip(fp.box_centre, fp.box_half):
-        r = np.hypot(*h)
-        extent = [min(extent[0], c[0] - r), min(extent[1], c[1] - r),
-                  max(extent[2], c[0] + r), max(extent[3], c[1] + r)]
-    for c, r in zip(fp.disc_centre, fp.disc_radius):
-        extent = [min(extent[0], c[0] - r), min(extent[1], c[1] - r),
-                  max(extent[2], c[0] + r), max(extent[3], c[1] + r)]
-    if not np.isfinite(extent).all():
-        raise KhepmjError(f"arena file {arena_path}: has no walls (see arena/README.md)")
-    origin = np.array(extent[:2]) - 4 * GRID_MM
-    shape = (int(np.ceil((extent[3] - origin[1]) / GRID_MM)) + 4,
-             int(np.ceil((extent[2] - origin[0]) / GRID_MM)) + 4)
-    # inflated by half a cell diagonal, so that a wall thinner than a cell still closes the grid
-    blocked = fp.occupancy(GRID_MM, origin, shape, inflate_mm=GRID_MM * np.sqrt(0.5))
-    outside = _flood(~blocked, (0, 0))
-    inside = ~outside  # obstacle interiors count as inside; is_free excludes them by clearance
-    if not (inside & ~blocked).any():
-        raise KhepmjError(
-            f"arena file {arena_path}: the walls do not enclose the robot "
-            "(the four walls must close the arena without gaps; see arena/README.md)"
-        )
-    return origin, inside
-
-
-def _flood(passable: np.ndarray, seed) -> np.ndarray:
-    reached = np.zeros_like(passable)
-    reached[seed] = passable[seed]
-    while True:
-        grown = reached.copy()
-        grown[1:] |= reached[:-1]
-        grown[:-1] |= reached[1:]
-        grown[:, 1:] |= reached[:, :-1]
-        grown[:, :-1] |= reached[:, 1:]
-        grown &= passable
-        if (grown == reached).all():
-            return reached
-        reached = grown

@@ -103,7 +103,6 @@ def main(argv=None):
     from khepmj.runs import RunDir, default_dir, evolve, open_state
 
     worlds = load_worlds(cfg.arenas or [cfg.arena], cfg.world.model)
-    world = worlds[0]
     if cfg.coevolution.scheme == "ga_fixed":
         for w in worlds:
             w.check_start(*cfg.coevolution.fixed_start[:2], "coevolution.fixed_start")
