@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""How do the two robot models differ where a controller fails? The evidence behind docs/MODEL.md's
+"Why the planar robot fails more".
+
+Two measurements, both noise-free so that only the physics differs:
+
+1. **Pinned.** Each best controller of a study's cells of one method, tested from the paper's 100
+   start points on each robot model (one trial, motor and sensor noise off): the success rate, and
+   over the failed episodes the share of control steps in which the robot neither moved 0.5 mm nor
+   turned 0.01 rad (pinned), and the share within 40 mm of a wall or obstacle.
+2. **Backing into a wall.** A robot on arena/empty.xml backed for 100 steps into the +x wall from
+   angles between its rear and the wall's normal: where its heading settles against the wall.
+
+    python scripts/model_failures.py studies/paper --method 2 --json docs/model-failures.json
+"""
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+import numpy as np  # noqa: E402
+
+from khepmj.cli import run  # noqa: E402
+from khepmj.errors import KhepmjError  # noqa: E402
+
+MODELS = ("wheeled", "planar")
+PINNED_MM, PINNED_RAD = 0.5, 0.01
+NEAR_WALL_MM = 40.0
+BACK_ANGLES_DEG = (0, 1, 3, 10, 20, 30, 40)
+BACK_STEPS = 100
+
+
+def parse(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("study", type=Path, help="a study folder (its cells' best.npz are tested)")
+    p.add_argument("--method", type=int, default=2, help="the method whose cells are tested (default 2)")
+    p.add_argument("--arena", default="paper", help="the arena of the success test (default paper)")
+    p.add_argument("--json", type=Path, help="write the figures to this file")
+    return p.parse_args(argv)
+
+
+def pinned(world, outcomes) -> dict:
+    """Over the failed episodes: share of steps pinned and share near an obstacle."""
+    fails = np.nonzero(~outcomes.reached)[0]
+    still, near = [], []
+    for i in fails:
+        path = outcomes.trajectories[i]
+        moved = np.hypot(*np.diff(path[:, :2], axis=0).T)
+        turned = np.abs(np.diff(np.unwrap(path[:, 2])))
+        still.append(float(((moved < PINNED_MM) & (turned < PINNED_RAD)).mean()))
+        near.append(float((world.clearance_mm(path[:, 0], path[:, 1]) < NEAR_WALL_MM).mean()))
+    return {"success_rate": float(outcomes.reached.mean()), "failures": int(len(fails)),
+            "pinned_share": float(np.mean(still)) if still else 0.0,
+            "near_wall_share": float(np.mean(near)) if near else 0.0}
+
+
+def backing(model: str) -> list[float]:
+    """Degrees from perpendicular at which a robot backed into a wall settles, per start angle."""
+    from khepmj import controller
+    from khepmj.simulator import BatchSimulator, Jobs, LockstepBatch
+    from khepmj.world import World
+
+    sim = BatchSimulator(World("empty", model=model), threads=1, noise=False)
+    angles = np.radians(BACK_ANGLES_DEG)
+    n = len(angles)
+    jobs = Jobs.make(np.zeros(n, int), np.full(n, 900.0), np.full(n, 500.0), np.pi - angles, np.arange(n))
+    batch = LockstepBatch(sim, None, None, jobs)
+    for _ in range(BACK_STEPS):
+        batch.apply(controller.wheel_speeds(np.full(n, 1), None))  # action 1: back
+    off = (batch.pose_array()[:, 2] % (2 * np.pi)) - np.pi  # the rear's angle to the wall's normal
+    return [round(float(np.degrees(-a)), 2) for a in off]
+
+
+def main(argv=None):
+    args = parse(argv)
+    from khepmj.protocol import test_jobs
+    from khepmj.simulator import BatchSimulator
+    from khepmj.world import World
+
+    cells = sorted(args.study.glob(f"m{args.method}-s*/best.npz"), key=lambda p: int(p.parent.name.split("-s")[1]))
+    cells = [c for c in cells if (c.parent / "success.json").is_file()]
+    if not cells:
+        raise KhepmjError(f"{args.study}: no finished cells of method {args.method} (m{args.method}-sK with "
+                          "best.npz and success.json)")
+    worlds = {m: World(args.arena, model=m) for m in MODELS}
+    sims = {m: BatchSimulator(w, threads=1, noise=False) for m, w in worlds.items()}
+    rows = []
+    for cell in cells:
+        with np.load(cell, allow_pickle=False) as a:
+            genome = a["genome"]
+        row = {"cell": cell.parent.name}
+        for m, sim in sims.items():
+            out = sim.evaluate(genome[None], test_jobs(worlds[m], 1, 0, goal_radius_mm=sim.goal_radius_mm),
+                               trajectory=True)
+            row[m] = pinned(worlds[m], out)
+        rows.append(row)
+        print(f"{row['cell']}: " + "  ".join(
+            f"{m} {row[m]['success_rate']:.2f} (failures pinned {row[m]['pinned_share']:.2f}, near a wall "
+            f"{row[m]['near_wall_share']:.2f})" for m in MODELS), flush=True)
+    summary = {m: {k: float(np.median([r[m][k] for r in rows])) for k in ("success_rate", "pinned_share",
+                                                                          "near_wall_share")} for m in MODELS}
+    back = {m: backing(m) for m in MODELS}
+    print("median over cells: " + "  ".join(
+        f"{m} success {summary[m]['success_rate']:.2f}, pinned {summary[m]['pinned_share']:.2f}, near a wall "
+        f"{summary[m]['near_wall_share']:.2f}" for m in MODELS))
+    for m in MODELS:
+        print(f"backed into a wall from {list(BACK_ANGLES_DEG)} deg, {m} settles at {back[m]} deg")
+    if args.json:
+        args.json.write_text(json.dumps({"study": str(args.study), "method": args.method, "arena": args.arena,
+                                         "noise": False, "trials": 1, "cells": rows, "median": summary,
+                                         "back_angles_deg": list(BACK_ANGLES_DEG), "backed_settles_deg": back},
+                                        indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    run(main)
