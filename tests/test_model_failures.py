@@ -1,0 +1,26 @@
+"""scripts/model_failures.py: the wall probe's finding (docs/MODEL.md) and its bad input."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "scripts"))
+
+import model_failures  # noqa: E402
+
+
+def test_backed_into_a_wall_wheels_settle_past_the_perpendicular_the_planar_base_short_of_it():
+    wheeled, planar = model_failures.backing("wheeled"), model_failures.backing("planar")
+    angles = model_failures.BACK_ANGLES_DEG
+    assert wheeled[0] == 0.0 and planar[0] == 0.0, "square on: both stay square"
+    assert all(w < -1.0 for a, w in zip(angles, wheeled) if a > 0), wheeled
+    assert all(0.0 <= p < a for a, p in zip(angles, planar) if a > 0), planar
+
+
+def test_a_folder_without_cells_is_refused_in_one_line(tmp_path):
+    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "model_failures.py"), str(tmp_path)],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert r.stderr.strip().splitlines() == [f"error: {tmp_path}: no finished cells of method 2 (m2-sK with "
+                                             "best.npz and success.json)"]
