@@ -5,7 +5,7 @@
 # and started again, on this machine or a fresh clone.
 #   nohup bash scripts/paper_study.sh > studies/paper_study.log 2>&1 &
 # The wheeled robot (the default), because the planar one, cheaper by 2.2x, did not evolve the same:
-# 10 runs of method 2 gave 66.9 % on wheels and 46.6 % on the planar base, intervals apart
+# 10 runs of method 2 gave 66.9 % on wheels and 47.3 % on the planar base, intervals apart
 # (docs/REPRODUCTION.md). About 61 hours of 2 cores in all (docs/PERFORMANCE.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
