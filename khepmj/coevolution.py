@@ -37,7 +37,7 @@ from khepmj.config import Config
 from khepmj.controller import GENOME_LENGTH
 from khepmj.fitness import fitness
 from khepmj.noise import derive_seed
-from khepmj.patterns import PatternSpace
+from khepmj.patterns import PatternSpace, pairwise_mm
 from khepmj.simulator import Jobs
 from khepmj.world import World
 
@@ -158,8 +158,7 @@ def spread_mm(positions: np.ndarray) -> float:
     m = len(positions)
     if m < 2:
         return 0.0
-    d = np.hypot(*(positions[:, None, :2] - positions[None, :, :2]).transpose(2, 0, 1))
-    return float(d.sum() / (m * (m - 1)))
+    return float(pairwise_mm(positions[:, :2]).sum() / (m * (m - 1)))
 
 
 def _jobs(cfg: Config, generation: int, phase: int, robots: np.ndarray, patterns: np.ndarray,
@@ -333,7 +332,7 @@ class Evolution:
             "best_selection": float(score[best]),
             "pattern_best": float(difficulty_sum.min()),
             "pattern_mean": float(difficulty_sum.mean()),
-            "pattern_spread_mm": self.space.spread_mm(evaluated) if self.space is not None else spread_mm(evaluated),
+            "pattern_spread_mm": self.space.spread_mm(evaluated),
             "reached_fraction": float(reached),
             "unstable": unstable,
             "archive_size": len(state.archive),

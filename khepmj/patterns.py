@@ -114,9 +114,9 @@ class PatternSpace:
     def distances(self, patterns: np.ndarray) -> np.ndarray:
         """(m, m) pattern distances in mm: the starts', or the larger of the starts' and the lamps';
         infinite between arenas."""
-        d = _pairwise(patterns[:, :2])
+        d = pairwise_mm(patterns[:, :2])
         if self.any_goal:
-            d = np.maximum(d, _pairwise(patterns[:, LAMP]))
+            d = np.maximum(d, pairwise_mm(patterns[:, LAMP]))
         if self.several:
             arena = self.arena_of(patterns)
             d = np.where(arena[:, None] == arena[None, :], d, np.inf)
@@ -153,5 +153,6 @@ class PatternSpace:
         return out
 
 
-def _pairwise(xy: np.ndarray) -> np.ndarray:
+def pairwise_mm(xy: np.ndarray) -> np.ndarray:
+    """(m, m) distances between points (m, 2)."""
     return np.hypot(*(xy[:, None, :] - xy[None, :, :]).transpose(2, 0, 1))

@@ -163,7 +163,7 @@ def finish(cfg, worlds, rundir, state, video, plots):
         from khepmj.backends import SimulatorSettings
 
         ev = cfg.evaluation
-        arenas = cfg.arenas or [cfg.arena]
+        arenas = (cfg.arenas or [cfg.arena])[:len(worlds) if cfg.run.grid_png else 1]  # a video films the first
         sims = [SimulatorSettings(a, ev.max_steps, ev.goal_radius_mm, ev.noise, ev.occlusion,
                                   cfg.world.model).build(cfg.run.threads, w) for a, w in zip(arenas, worlds)]
         sim = sims[0]
