@@ -1,5 +1,6 @@
 """The .world importer: every classic world against its own bitmap, and bad input refused."""
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -13,8 +14,15 @@ from khepmj.world import World
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "scripts" / "import_world.py"
-# CI checks the repository out beside shared/
-KS_WORLDS = Path(__file__).resolve().parents[2] / "shared" / "ks-worlds"
+# CI checks the repository out beside shared/; a clone elsewhere names the folder in KHEPMJ_KS_WORLDS
+KS_WORLDS = Path(os.environ.get("KHEPMJ_KS_WORLDS") or Path(__file__).resolve().parents[2] / "shared" / "ks-worlds")
+
+
+@pytest.fixture(autouse=True)
+def _ks_worlds_present():
+    if not (KS_WORLDS / "lamp.world").is_file():
+        pytest.fail(f"the Khepera Simulator worlds are not in {KS_WORLDS}: clone the repository beside "
+                    "shared/ (as CI does), or set KHEPMJ_KS_WORLDS to the folder of .world files", pytrace=False)
 NAMES = ["T", "circle", "first", "home", "labo", "lamp", "lamp2", "lamps", "maze", "summer", "teach",
          "test", "test2", "test3"]
 # test3.world's bitmap has every cell set: it pictures nothing, so there is nothing to compare with
