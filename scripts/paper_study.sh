@@ -13,14 +13,16 @@ study() { python scripts/study.py --no-progress "$@"; }
 
 # 1. the methods of 100 and 660-960 evaluations a generation, the paper's 10 runs (about 6 h)
 study --methods 1,2,6,7,8,9 --seeds 0-9 --arena paper --out studies/paper
-# 2. the methods of 6,000 evaluations a generation, 5 runs (about 25 h): a table of all ten
-study --methods 3,4,5,10 --seeds 0-4 --out studies/paper
-# 3. the planar check beside it: method 8, 5 seeds, on the planar robot (methods 1 and 2 have 10 runs)
+# 2. the planar check beside it: method 8, 5 seeds, on the planar robot (methods 1 and 2 have 10 runs)
 study --methods 8 --seeds 0-4 --arena paper --set world.model=planar --out studies/paper-planar
-# 3b. reinforcement learning beside methods 2 and 8 at equal environment steps (issue 19; about 5 h of one
-#     core, docs/REPRODUCTION.md), on the planar robot as the cells of step 3
-bash scripts/rl_study.sh || echo "step 3b stopped (it needs the [rl] extra, README); the studies go on"
-# 4. the cheap methods on arena/open.xml: how the verdicts move with the layout (about 4 h)
+# 3. reinforcement learning beside methods 2 and 8 at equal environment steps (issue 19; about 5 h of one
+#    core, docs/REPRODUCTION.md), on the planar robot as the cells of step 2; one policy a core
+POLICIES=mlp17 bash scripts/rl_study.sh > studies/rl/mlp17.log 2>&1 &
+POLICIES=64x64 REPLAYS=0 bash scripts/rl_study.sh > studies/rl/64x64.log 2>&1 || true
+wait $! || echo "step 3 stopped (it needs the [rl] extra, README); the studies go on"
+# 4. the methods of 6,000 evaluations a generation, 5 runs (about 25 h): a table of all ten
+study --methods 3,4,5,10 --seeds 0-4 --out studies/paper
+# 5. the cheap methods on arena/open.xml: how the verdicts move with the layout (about 4 h)
 study --methods 1,2,6,7,8 --seeds 0-9 --arena open --out studies/open
-# 5. the dear methods to 10 runs (about 25 h)
+# 6. the dear methods to 10 runs (about 25 h)
 study --methods 3,4,5,10 --seeds 0-9 --out studies/paper

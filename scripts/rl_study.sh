@@ -9,29 +9,37 @@
 # studies/paper-planar/m*-s* are the planar cells (scripts/paper_study.sh): the replay refuses a log it does
 # not reproduce. The method 2 and 8 counts of 2026-12-14 are already in studies/rl/m*-s*/ (skipped).
 # Needs the [rl] extra (README). Results under studies/rl/ (small JSON files; model.zip is ~100 kB).
+# POLICIES (default "mlp17 64x64") picks the PPO runs and REPLAYS=0 skips the replays, so that two shards
+# can share two cores: POLICIES=mlp17 bash scripts/rl_study.sh & POLICIES=64x64 REPLAYS=0 bash scripts/rl_study.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PYTHON=${PYTHON:-python3}
 OUT=${OUT:-studies/rl}
 STEPS=${STEPS:-20M}
+POLICIES=${POLICIES:-mlp17 64x64}
+REPLAYS=${REPLAYS:-1}
 mkdir -p "$OUT"
 for seed in 0 1 2; do
-  for policy in mlp17 64x64; do
+  for policy in $POLICIES; do
     run="$OUT/ppo-$policy-s$seed"
     [ -f "$run/result.json" ] && continue
     "$PYTHON" scripts/rl_baseline.py --out "$run" --steps "$STEPS" --curve-points 20 --policy "$policy" \
       --seed "$seed" --arena paper --model planar
   done
 done
+[ "$REPLAYS" = 1 ] || exit 0
 # methods 2 and 8 as the paper study runs them (planar robot, its configs), replayed and counted; where the
-# study has the cell, its log.csv checks the replay generation by generation
+# study has the cell, its log.csv checks the replay generation by generation (a count made before the
+# cell existed is made again, checked, once it does)
 for method in 2 8; do
   for seed in 0 1 2; do
     cell="$OUT/m$method-s$seed"
-    [ -f "$cell/steps.json" ] && continue
-    mkdir -p "$cell"
     src="studies/paper-planar/m$method-s$seed"
-    if [ ! -f "$src/log.csv" ]; then
+    if [ -f "$cell/steps.json" ]; then
+      grep -q '"generations_checked_against_log": 0,' "$cell/steps.json" && [ -f "$src/success.json" ] || continue
+    fi
+    mkdir -p "$cell"
+    if [ ! -f "$src/success.json" ]; then
       src="$cell"
       PYTHONPATH=".${PYTHONPATH:+:$PYTHONPATH}" "$PYTHON" - "$method" "$seed" "$cell/config.yaml" <<'PY'
 import sys, yaml
