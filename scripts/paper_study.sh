@@ -6,7 +6,7 @@
 #   nohup bash scripts/paper_study.sh > studies/paper_study.log 2>&1 &
 # The wheeled robot (the default), because the planar one, cheaper by 2.2x, did not evolve the same:
 # 10 runs of method 2 gave 66.9 % on wheels and 47.3 % on the planar base, intervals apart
-# (docs/REPRODUCTION.md). About 61 hours of 2 cores in all (docs/PERFORMANCE.md).
+# (docs/REPRODUCTION.md). About 75 hours of 2 cores in all (docs/PERFORMANCE.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 study() { python scripts/study.py --no-progress "$@"; }
@@ -22,7 +22,9 @@ POLICIES=64x64 REPLAYS=0 bash scripts/rl_study.sh > studies/rl/64x64.log 2>&1 ||
 wait $! || echo "step 3 stopped (it needs the [rl] extra, README); the studies go on"
 # 4. the methods of 6,000 evaluations a generation, 5 runs (about 25 h): a table of all ten
 study --methods 3,4,5,10 --seeds 0-4 --out studies/paper
-# 5. the cheap methods on arena/open.xml: how the verdicts move with the layout (about 4 h)
-study --methods 1,2,6,7,8 --seeds 0-9 --arena open --out studies/open
+# 5. the cheap methods on arena/open.xml: how the verdicts move with the layout (about 5 h)
+study --methods 1,2,6,7,8,9 --seeds 0-9 --arena open --out studies/open
 # 6. the dear methods to 10 runs (about 25 h)
 study --methods 3,4,5,10 --seeds 0-9 --out studies/paper
+# 7. method 10 on arena/open.xml beside the others there (issue 13; about 12 h)
+study --methods 10 --seeds 0-9 --arena open --out studies/open
