@@ -38,6 +38,15 @@ CLAIMS = (
     ("fitness sharing spreads the patterns (standard)", "nn_distance_mm", 4, 3, ">"),
     ("fitness sharing spreads the patterns (modified)", "nn_distance_mm", 7, 6, ">"),
 )
+# beyond the paper (issue 13, docs/MODEL.md): methods 9 and 10 against the paper's best, in the same form,
+# numbered after the paper's claims in claims.csv
+BEYOND = (
+    ("method 9 (the modified co-evolution with competitive sharing and a hall of fame) beats method 8", "success",
+     9, 8, ">"),
+    ("method 10 (the standard co-evolution with competitive sharing and a hall of fame) beats method 8", "success",
+     10, 8, ">"),
+)
+TARGET_PERCENT = 90.0  # issue 13's target for the mean success of methods 9 and 10 (the paper's best mean: 68.5)
 MEASURES = {"success": "success rate (%)", "sharp_drops": "sharp drops per run",
             "nn_distance_mm": "nearest-neighbour distance of the last patterns (mm)"}
 
@@ -122,8 +131,9 @@ def method_rows(cells: list) -> list:
 
 
 def claim_rows(cells: list) -> list:
+    """The paper's claims, then the BEYOND ones, each judged by the same rank test and intervals."""
     rows = []
-    for k, (text, measure, first, second, sense) in enumerate(CLAIMS, 1):
+    for k, (text, measure, first, second, sense) in enumerate(CLAIMS + BEYOND, 1):
         scale = 100.0 if measure == "success" else 1.0
         key = "success_rate" if measure == "success" else measure
         x = [scale * c[key] for c in cells if c["method"] == first and not math.isnan(c[key])]
@@ -217,20 +227,38 @@ def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: l
             "Effect: the difference of the means (first minus second) with its 95 % bootstrap interval; p: one-sided "
             "Mann-Whitney U (exact without ties, else normal with tie correction). Confirmed: the interval excludes 0 "
             "in the claimed direction and p < 0.05; refuted: both hold in the opposite direction. For an "
-            "\"at least as good\" claim, \"not shown\" means no significant difference either way.", "",
-            "| # | claim | measure | runs | effect [95 % CI] | p | verdict |", "|---|---|---|---|---|---|---|"]
-    for r in claims:
-        effect = ("" if r["effect"] is None else
-                  f"{_f(r['effect'], 2)} [{_f(r['ci_low'], 2)}, {_f(r['ci_high'], 2)}]")
-        p = _f(r["p"], 4)
-        out.append(f"| {r['claim']} | {r['text']}: {r['first']} {r['sense']} {r['second']} | {MEASURES[r['measure']]} "
-                   f"| {r['runs']} | {effect} | {p} | {r['verdict']} |")
+            "\"at least as good\" claim, \"not shown\" means no significant difference either way.", ""]
+    out += _claim_table(claims[:len(CLAIMS)])
     out += ["", f"A sharp drop: a generation whose population mean fitness (log.csv `mean_fitness`) falls more than "
             f"{100 * SHARP_DROP:.0f} % below the previous one's. Nearest-neighbour distance: the mean over the last "
             "generation's patterns (patterns.csv) of the distance to the nearest other pattern."]
+    if any(r["method"] in (9, 10) for r in methods):
+        out += ["", "## Beyond the paper: methods 9 and 10 (issue 13)", "",
+                f"Target: a mean success of at least {TARGET_PERCENT:.0f} % and above method 8 (one-sided rank test, "
+                "p < 0.05), at no more evaluations per generation than method 5; judged as the claims above.", "",
+                "| method | runs | mean success % [95 % CI] | mean >= target | evaluations per generation |",
+                "|---|---|---|---|---|"]
+        most = {r["method"]: r["evaluations_per_generation"] for r in methods}
+        for r in methods:
+            if r["method"] in (9, 10):
+                cost = f"{most[r['method']]:,}" + (f" (method 5: {most[5]:,})" if 5 in most else "")
+                out.append(f"| {r['method']} | {r['runs']} | {100 * r['mean']:.1f} [{100 * r['ci_low']:.1f}, "
+                           f"{100 * r['ci_high']:.1f}] | {'yes' if 100 * r['mean'] >= TARGET_PERCENT else 'no'} | "
+                           f"{cost} |")
+        out += [""] + _claim_table(claims[len(CLAIMS):])
     if pictures:
         out += ["", "## Figures", ""] + [f"![{alt}]({file})" for file, alt in pictures]
     return "\n".join(out) + "\n"
+
+
+def _claim_table(claims: list) -> list:
+    out = ["| # | claim | measure | runs | effect [95 % CI] | p | verdict |", "|---|---|---|---|---|---|---|"]
+    for r in claims:
+        effect = ("" if r["effect"] is None else
+                  f"{_f(r['effect'], 2)} [{_f(r['ci_low'], 2)}, {_f(r['ci_high'], 2)}]")
+        out.append(f"| {r['claim']} | {r['text']}: {r['first']} {r['sense']} {r['second']} | {MEASURES[r['measure']]} "
+                   f"| {r['runs']} | {effect} | {_f(r['p'], 4)} | {r['verdict']} |")
+    return out
 
 
 def _ranges(values) -> str:

@@ -11,7 +11,9 @@ for s in studies/paper studies/paper-planar studies/open; do
     [ -f "$c/success.json" ] || continue
     git add "$c"/{best.npz,cell.json,config.yaml,log.csv,patterns.csv,success.json}
   done
-  for f in study.yaml report.md summary.csv methods.csv claims.csv fitness.png success.png; do
+  # the reports from this checkout's code (a study started on older code writes its own older form)
+  python scripts/study.py --report "$s" > /dev/null
+  for f in study.yaml report.md summary.csv methods.csv claims.csv fitness.png success.png patterns.png; do
     if [ -f "$s/$f" ]; then git add "$s/$f"; fi
   done
 done

@@ -244,3 +244,32 @@ def test_a_cell_older_than_a_config_key_resumes(study, tmp_path):
     data["evaluation"]["max_steps"] = 160
     (cell / "config.yaml").write_text(yaml.safe_dump(data))
     assert "max_steps" in _one_line_error(_run(TINY + ["--out", str(old)]))
+
+
+def _cells(rates: dict) -> list:
+    """Minimal finished cells (what claim_rows and method_rows read) from {method: [success rates]}."""
+    evals = {5: 6000, 8: 660, 9: 960, 10: 6000}
+    return [{"method": m, "seed": s, "success_rate": r, "wall_seconds": 1.0, "sharp_drops": 0,
+             "nn_distance_mm": float("nan"), "evaluations_per_generation": evals.get(m, 100)}
+            for m, rs in rates.items() for s, r in enumerate(rs)]
+
+
+def test_methods_9_and_10_are_judged_against_method_8():
+    from khepmj import study_report
+
+    cells = _cells({8: [0.60, 0.62, 0.65, 0.58, 0.61], 9: [0.91, 0.95, 0.93, 0.97, 0.92], 10: [0.5, 0.7, 0.6]})
+    claims = study_report.claim_rows(cells)
+    beyond = {(r["first"], r["second"]): r for r in claims[len(study_report.CLAIMS):]}
+    assert beyond[(9, 8)]["verdict"] == "confirmed" and beyond[(9, 8)]["p"] < 0.05
+    assert beyond[(10, 8)]["verdict"] == "not shown at this number of runs"
+    methods = study_report.method_rows(cells)
+    d = type("D", (), {"arena": "arena/paper.xml", "set": {}, "test_trials": 10, "methods": [8, 9, 10],
+                       "seeds": [0, 1, 2, 3, 4], "preset": None, "generations": None, "test_seed": 0})()
+    page = study_report.markdown("t", d, [], methods, claims, [])
+    section = page.split("## Beyond the paper")[1]
+    assert "| 9 | 5 | 93.6" in section and "| yes |" in section  # 9's mean meets the 90 % target
+    assert "| 10 | 3 | 60.0" in section and "| no |" in section
+    # without methods 9 and 10 there is no such section
+    plain = study_report.claim_rows(_cells({8: [0.6, 0.7]}))
+    assert "Beyond the paper" not in study_report.markdown("t", d, [], study_report.method_rows(_cells({8: [0.6]})),
+                                                          plain, [])
