@@ -1,4 +1,5 @@
-"""The statistics of a study, in numpy: percentile bootstrap intervals and the Mann-Whitney U test.
+"""The statistics of a study, in numpy: percentile bootstrap intervals, the Mann-Whitney U test, and the
+smallest difference a comparison of that many runs could detect.
 
 Every bootstrap draws from `numpy.random.default_rng(SeedSequence([BOOTSTRAP_SEED, *key]))`,
 the key naming what is resampled (a method, a claim), so an interval never changes when
@@ -6,6 +7,7 @@ other methods join the study.
 """
 
 import math
+from statistics import NormalDist
 
 import numpy as np
 
@@ -62,8 +64,53 @@ def mann_whitney_greater(x, y) -> tuple[float, float, str]:
     return u, 0.5 * math.erfc(z / math.sqrt(2.0)), "normal"
 
 
+def detectable_difference(x, y, alpha: float = 0.05, power: float = 0.8, draws: int = 4000) -> float:
+    """The smallest true difference of means that the one-sided rank test above, on samples the sizes of x
+    and y, finds at p < alpha with probability `power`, if runs spread normally with these runs' pooled
+    standard deviation: found by simulating that test on `draws` seeded pairs of normal samples (the same
+    draws for every difference tried, so the power rises with it and bisection finds it). NaN below 2 runs
+    each; infinite where no outcome of so few runs reaches p < alpha.
+    """
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    n1, n2 = len(x), len(y)
+    if n1 < 2 or n2 < 2:
+        return math.nan
+    tail = _exact_tail(n1, n2)  # P(U >= u) for u = 0 .. n1 n2
+    rejects = np.nonzero(tail < alpha)[0]
+    if not len(rejects):
+        return math.inf
+    u_crit = rejects[0]
+    pooled = math.sqrt(((n1 - 1) * x.var(ddof=1) + (n2 - 1) * y.var(ddof=1)) / (n1 + n2 - 2))
+    rng = _rng((0, n1, n2))
+    zx, zy = rng.standard_normal((draws, n1)), rng.standard_normal((draws, n2))
+
+    def power_at(delta: float) -> float:  # delta in pooled standard deviations
+        u = ((zx[:, :, None] + delta) > zy[:, None, :]).sum(axis=(1, 2))
+        return float((u >= u_crit).mean())
+
+    lo, hi = 0.0, 1.0
+    while power_at(hi) < power:
+        hi *= 2.0
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if power_at(mid) < power else (lo, mid)
+    return hi * pooled
+
+
+def _exact_tail(n1: int, n2: int) -> np.ndarray:
+    """P(U >= u) under the null, u = 0 .. n1 n2, for samples of n1 and n2 without ties."""
+    dist = _null_counts(n1, n2)
+    return dist[::-1].cumsum()[::-1] / dist.sum()
+
+
 def _exact_upper(u: int, n1: int, n2: int) -> float:
     """P(U >= u) under the null for samples of n1 and n2 without ties."""
+    dist = _null_counts(n1, n2)
+    return float(dist[u:].sum() / dist.sum())
+
+
+def _null_counts(n1: int, n2: int) -> np.ndarray:
+    """How many arrangements of n1 x's and n2 y's give each U = 0 .. n1 n2."""
     # f[i][j] = counts of U over arrangements of i x's and j y's; f(i, j) = f(i-1, j) shifted by j + f(i, j-1)
     size = n1 * n2 + 1
     f = [[None] * (n2 + 1) for _ in range(n1 + 1)]
@@ -76,5 +123,4 @@ def _exact_upper(u: int, n1: int, n2: int) -> float:
                 c = f[i][j - 1].copy()
                 c[j:] += f[i - 1][j][: size - j]
             f[i][j] = c
-    dist = f[n1][n2]
-    return float(dist[u:].sum() / dist.sum())
+    return f[n1][n2]

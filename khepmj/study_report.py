@@ -139,14 +139,15 @@ def claim_rows(cells: list) -> list:
         x = [scale * c[key] for c in cells if c["method"] == first and not math.isnan(c[key])]
         y = [scale * c[key] for c in cells if c["method"] == second and not math.isnan(c[key])]
         row = {"claim": k, "text": text, "measure": measure, "first": first, "second": second, "sense": sense,
-               "runs": f"{len(x)} / {len(y)}", "effect": None, "ci_low": None, "ci_high": None, "p": None}
+               "runs": f"{len(x)} / {len(y)}", "effect": None, "ci_low": None, "ci_high": None, "p": None,
+               "detectable": None}
         if not x or not y:
             row["verdict"] = "not run"
         else:
             effect, lo, hi = stats.bootstrap_difference(x, y, key=(100 + k,))
             p = stats.mann_whitney_greater(x, y)[1]
             p_reverse = stats.mann_whitney_greater(y, x)[1]
-            row.update(effect=effect, ci_low=lo, ci_high=hi, p=p)
+            row.update(effect=effect, ci_low=lo, ci_high=hi, p=p, detectable=stats.detectable_difference(x, y))
             row["verdict"] = ("confirmed" if lo > 0 and p < 0.05 else
                               "refuted" if hi < 0 and p_reverse < 0.05 else "not shown at this number of runs")
         if first >= 6 and second <= 5 and measure == "success":
@@ -178,9 +179,10 @@ def write_report(root, figures: bool = True) -> Path:
     claims = claim_rows(cells)
     atomic_write(root / "claims.csv", _csv(
         ("claim", "measure", "first", "second", "sense", "runs", "effect", "ci_low", "ci_high", "p_one_sided",
-         "verdict"),
+         "detectable_at_80_power", "verdict"),
         [[r["claim"], r["measure"], r["first"], r["second"], r["sense"], r["runs"], _f(r["effect"], 4),
-          _f(r["ci_low"], 4), _f(r["ci_high"], 4), _f(r["p"], 4), r["verdict"]] for r in claims]))
+          _f(r["ci_low"], 4), _f(r["ci_high"], 4), _f(r["p"], 4), _f(r["detectable"], 4), r["verdict"]]
+         for r in claims]))
     pictures = []
     if figures and cells:
         from khepmj import study_figures
@@ -227,7 +229,10 @@ def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: l
             "Effect: the difference of the means (first minus second) with its 95 % bootstrap interval; p: one-sided "
             "Mann-Whitney U (exact without ties, else normal with tie correction). Confirmed: the interval excludes 0 "
             "in the claimed direction and p < 0.05; refuted: both hold in the opposite direction. For an "
-            "\"at least as good\" claim, \"not shown\" means no significant difference either way.", ""]
+            "\"at least as good\" claim, \"not shown\" means no significant difference either way. Detectable: the "
+            "smallest true difference that this test, on this many runs spread as these are (normally, with their "
+            "pooled standard deviation), finds at p < 0.05 four times in five: an effect well below it being "
+            "\"not shown\" says little.", ""]
     out += _claim_table(claims[:len(CLAIMS)])
     out += ["", f"A sharp drop: a generation whose population mean fitness (log.csv `mean_fitness`) falls more than "
             f"{100 * SHARP_DROP:.0f} % below the previous one's. Nearest-neighbour distance: the mean over the last "
@@ -252,12 +257,13 @@ def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: l
 
 
 def _claim_table(claims: list) -> list:
-    out = ["| # | claim | measure | runs | effect [95 % CI] | p | verdict |", "|---|---|---|---|---|---|---|"]
+    out = ["| # | claim | measure | runs | effect [95 % CI] | p | detectable (80 % power) | verdict |",
+           "|---|---|---|---|---|---|---|---|"]
     for r in claims:
         effect = ("" if r["effect"] is None else
                   f"{_f(r['effect'], 2)} [{_f(r['ci_low'], 2)}, {_f(r['ci_high'], 2)}]")
         out.append(f"| {r['claim']} | {r['text']}: {r['first']} {r['sense']} {r['second']} | {MEASURES[r['measure']]} "
-                   f"| {r['runs']} | {effect} | {_f(r['p'], 4)} | {r['verdict']} |")
+                   f"| {r['runs']} | {effect} | {_f(r['p'], 4)} | {_f(r['detectable'], 2)} | {r['verdict']} |")
     return out
 
 

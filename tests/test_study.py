@@ -273,3 +273,19 @@ def test_methods_9_and_10_are_judged_against_method_8():
     plain = study_report.claim_rows(_cells({8: [0.6, 0.7]}))
     assert "Beyond the paper" not in study_report.markdown("t", d, [], study_report.method_rows(_cells({8: [0.6]})),
                                                           plain, [])
+
+
+def test_detectable_difference_has_the_power_it_claims():
+    rng = np.random.default_rng(7)
+    for n1, n2 in ((10, 10), (10, 5)):
+        x, y = rng.normal(60, 15, n1), rng.normal(50, 15, n2)
+        d = stats.detectable_difference(x, y)
+        sd = np.sqrt(((n1 - 1) * x.var(ddof=1) + (n2 - 1) * y.var(ddof=1)) / (n1 + n2 - 2))
+        # fresh normal runs that differ by d, with that spread: the rank test finds it 4 times in 5
+        hits = np.mean([stats.mann_whitney_greater(rng.normal(d, sd, n1), rng.normal(0, sd, n2))[1] < 0.05
+                        for _ in range(2000)])
+        assert 0.76 < hits < 0.84, (n1, n2, d, hits)
+        # more runs detect less; the same runs give the same figure
+        assert stats.detectable_difference(np.r_[x, x], np.r_[y, y]) < d == stats.detectable_difference(x, y)
+    assert stats.detectable_difference([1.0, 2.0], [0.0, 1.0]) == np.inf  # 2 vs 2: p is never below 1/6
+    assert np.isnan(stats.detectable_difference([1.0], [0.0, 1.0]))
