@@ -7,7 +7,6 @@ other methods join the study.
 """
 
 import math
-from statistics import NormalDist
 
 import numpy as np
 

@@ -1,0 +1,22 @@
+"""The studies committed under studies/ are what their cells say: each report regenerates byte for byte."""
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from khepmj.study_report import write_report
+
+ROOT = Path(__file__).resolve().parent.parent
+STUDIES = sorted(p.parent for p in (ROOT / "studies").glob("**/study.yaml"))
+TABLES = ("report.md", "summary.csv", "methods.csv", "claims.csv")
+
+
+@pytest.mark.parametrize("study", STUDIES, ids=[str(p.relative_to(ROOT)) for p in STUDIES])
+def test_a_committed_report_regenerates_from_its_cells(study, tmp_path):
+    copy = tmp_path / study.name
+    # the cells' files and the study's definition, not the reports (a cell still running has no success.json)
+    shutil.copytree(study, copy, ignore=shutil.ignore_patterns("checkpoint.npz", *TABLES, "*.png"))
+    write_report(copy)
+    for name in TABLES:
+        assert (copy / name).read_bytes() == (study / name).read_bytes(), f"{study.relative_to(ROOT)}/{name}"
