@@ -5,8 +5,9 @@ robots learn from the same readings the MLP sees, and the policy is then tested 
 controllers are (khepmj.protocol: 100 start points x 10 trials, here with greedy actions). The
 only module that imports Stable-Baselines3 and PyTorch (the optional extra `.[rl]`).
 A run folder holds config.json (what was asked), model.zip (SB3's checkpoint, saved at every
-point of the learning curve, so a stopped run resumes from the last one), curve.json (success
-rate against environment steps, written as it grows) and, at the end, result.json.
+point of the learning curve, so a stopped run resumes from the last one and ends as if it never
+stopped), curve.json (success rate against environment steps, written as it grows) and, at the
+end, result.json.
 """
 
 import json
@@ -133,8 +134,6 @@ def train(out: Path, world: World, settings: dict, progress=print) -> dict:
     curve = json.loads(curve_path.read_text()) if curve_path.exists() and model_path.exists() else []
     if model_path.exists():
         model = PPO.load(model_path, env=env, device="cpu")
-        # a resumed run draws new episodes: seeded by where it resumes
-        model.set_random_seed(settings["seed"] + model.num_timesteps)
         progress(f"resumed at {model.num_timesteps:,} environment steps")
     else:
         arch = POLICIES[settings["policy"]]
@@ -151,6 +150,11 @@ def train(out: Path, world: World, settings: dict, progress=print) -> dict:
         t = time.perf_counter()
         before = model.num_timesteps
         if target > before:
+            # every stretch between two curve points starts as a resumed run's does: new episodes (set_env
+            # resets the robots) and the random streams seeded by where it starts, so that a run stopped and
+            # resumed ends exactly as one that never stopped (model.zip holds the rest: weights, optimiser)
+            model.set_env(env)
+            model.set_random_seed(settings["seed"] + before)
             model.learn(target - before, reset_num_timesteps=False, progress_bar=False)
         train_s = time.perf_counter() - t
         t = time.perf_counter()

@@ -58,3 +58,29 @@ def test_bad_input_one_line_exit_2(tmp_path, args, needle):
     res = rl_baseline("--out", str(out), *args)
     assert res.returncode == 2 and res.stderr.count("\n") == 1 and needle in res.stderr, res.stderr
     assert res.stderr.startswith("error: ") and not out.exists()
+
+
+@pytest.mark.skipif(not HAVE_RL, reason="the [rl] extra (torch) is not installed; test_tiny_budget_end_to_end "
+                    "checks the one-line refusal there")
+def test_a_stopped_run_resumes_to_the_same_policy(tmp_path):
+    from khepmj import rl
+    from khepmj.world import World
+
+    settings = {"budget": 768, "policy": "mlp17", "seed": 3, "envs": 4, "rollout_steps": 64, "reward": "shaped",
+                "max_steps": 60, "trials": 1, "curve_points": 3}
+    world = World("paper", model="planar")
+    whole = rl.train(tmp_path / "whole", world, settings, progress=lambda line: None)
+
+    class Stop(Exception):
+        pass
+
+    def stop_after_first_point(line):
+        if "env steps: success" in line:
+            raise Stop
+    with pytest.raises(Stop):  # killed just after the first curve point was saved
+        rl.train(tmp_path / "stopped", world, settings, progress=stop_after_first_point)
+    assert len(json.loads((tmp_path / "stopped" / "curve.json").read_text())) == 1
+    resumed = rl.train(tmp_path / "stopped", world, settings, progress=lambda line: None)
+    assert resumed["curve"] == whole["curve"] and resumed["per_trial"] == whole["per_trial"]
+    a, b = (rl.PPO.load(tmp_path / run / "model.zip", device="cpu").policy.state_dict() for run in ("whole", "stopped"))
+    assert all((a[k] == b[k]).all() for k in a)
