@@ -9,7 +9,8 @@
 # (docs/REPRODUCTION.md). About 75 hours of 2 cores in all (docs/PERFORMANCE.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-study() { python scripts/study.py --no-progress "$@"; }
+# each study writes a line to the log per cell started, resumed or done, with the time left
+study() { python scripts/study.py "$@"; }
 
 # 1. the methods of 100 and 660-960 evaluations a generation, the paper's 10 runs (about 6 h)
 study --methods 1,2,6,7,8,9 --seeds 0-9 --arena paper --out studies/paper
