@@ -7,7 +7,8 @@
 # one core and each test takes ~25-30 s, so one run is ~50 min and the six ~5 hours (one core); the
 # replays, 4-8 min each (method 8 up to 20M steps) on one shared core.
 # studies/paper-planar/m*-s* are the planar cells (scripts/paper_study.sh): the replay refuses a log it does
-# not reproduce. The method 2 and 8 counts of 2026-12-14 are already in studies/rl/m*-s*/ (skipped).
+# not reproduce. The method 2 and 8 counts of 2026-12-14 are already in studies/rl/m*-s*/ (skipped; the
+# method 8 ones, made before their planar cells existed, are made again, checked, once those exist).
 # Needs the [rl] extra (README). Results under studies/rl/ (small JSON files; model.zip is ~100 kB).
 # POLICIES (default "mlp17 64x64") picks the PPO runs and REPLAYS=0 skips the replays, so that two shards
 # can share two cores: POLICIES=mlp17 bash scripts/rl_study.sh & POLICIES=64x64 REPLAYS=0 bash scripts/rl_study.sh
