@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Commit the finished cells of the project's recorded studies (docs/STUDY.md) while they run: a cell's
-# six small files once its success.json exists, and each study's reports. Never checkpoint.npz, never
-# a running cell (committing one, then checking it out again, once left a log with holes).
+# six small files once its success.json exists, each study's reports, and the RL comparison's finished
+# runs. Never checkpoint.npz, never a running cell (committing one, then checking it out again, once
+# left a log with holes).
 #   bash scripts/commit_study_cells.sh ["commit message"]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,6 +17,12 @@ for s in studies/paper studies/paper-planar studies/open; do
   for f in study.yaml report.md summary.csv methods.csv claims.csv fitness.png success.png patterns.png; do
     if [ -f "$s/$f" ]; then git add "$s/$f"; fi
   done
+done
+# the RL comparison (scripts/rl_study.sh): a PPO run once its result.json exists, a replay's count
+for r in studies/rl/ppo-*/ studies/rl/m*-s*/; do
+  [ -d "$r" ] || continue
+  if [ -f "$r/result.json" ]; then git add "$r"/{config.json,curve.json,result.json,model.zip}; fi
+  if [ -f "$r/steps.json" ]; then git add "$r/steps.json"; [ ! -f "$r/config.yaml" ] || git add "$r/config.yaml"; fi
 done
 n=$(git diff --cached --name-only | grep -c "success.json" || true)
 if ! git diff --cached --quiet; then
