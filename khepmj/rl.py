@@ -29,7 +29,7 @@ except ImportError as exc:  # the optional extra
 
 from gymnasium.vector import AutoresetMode  # noqa: E402
 
-from khepmj import controller, protocol  # noqa: E402
+from khepmj import controller, noise, protocol  # noqa: E402
 from khepmj.gym_vector import KheperaVectorEnv, run_policy  # noqa: E402
 from khepmj.simulator import BatchSimulator  # noqa: E402
 from khepmj.world import World  # noqa: E402
@@ -152,9 +152,11 @@ def train(out: Path, world: World, settings: dict, progress=print) -> dict:
         if target > before:
             # every stretch between two curve points starts as a resumed run's does: new episodes (set_env
             # resets the robots) and the random streams seeded by where it starts, so that a run stopped and
-            # resumed ends exactly as one that never stopped (model.zip holds the rest: weights, optimiser)
+            # resumed ends exactly as one that never stopped (model.zip holds the rest: weights, optimiser).
+            # Hashed, not seed + steps: robot i's starts are drawn from (that seed) + i, so runs of seeds
+            # 0, 1, 2 would share most of their robots' episodes (numpy's legacy seed must be below 2^32)
             model.set_env(env)
-            model.set_random_seed(settings["seed"] + before)
+            model.set_random_seed(noise.derive_seed(settings["seed"], before) % 2**31)
             model.learn(target - before, reset_num_timesteps=False, progress_bar=False)
         train_s = time.perf_counter() - t
         t = time.perf_counter()

@@ -67,8 +67,10 @@ def detectable_difference(x, y, alpha: float = 0.05, power: float = 0.8, draws: 
     """The smallest true difference of means that the one-sided rank test above, on samples the sizes of x
     and y, finds at p < alpha with probability `power`, if runs spread normally with these runs' pooled
     standard deviation: found by simulating that test on `draws` seeded pairs of normal samples (the same
-    draws for every difference tried, so the power rises with it and bisection finds it). NaN below 2 runs
-    each; infinite where no outcome of so few runs reaches p < alpha.
+    draws for every difference tried, so the power rises with it and bisection finds it). The test is taken
+    exact, as without ties (with ties mann_whitney_greater's normal approximation cuts a little earlier).
+    NaN below 2 runs each or with no spread at all (no estimate); infinite where no outcome of so few runs
+    reaches p < alpha.
     """
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     n1, n2 = len(x), len(y)
@@ -80,6 +82,8 @@ def detectable_difference(x, y, alpha: float = 0.05, power: float = 0.8, draws: 
         return math.inf
     u_crit = rejects[0]
     pooled = math.sqrt(((n1 - 1) * x.var(ddof=1) + (n2 - 1) * y.var(ddof=1)) / (n1 + n2 - 2))
+    if pooled == 0:
+        return math.nan
     rng = _rng((0, n1, n2))
     zx, zy = rng.standard_normal((draws, n1)), rng.standard_normal((draws, n2))
 

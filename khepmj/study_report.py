@@ -147,7 +147,9 @@ def claim_rows(cells: list) -> list:
             effect, lo, hi = stats.bootstrap_difference(x, y, key=(100 + k,))
             p = stats.mann_whitney_greater(x, y)[1]
             p_reverse = stats.mann_whitney_greater(y, x)[1]
-            row.update(effect=effect, ci_low=lo, ci_high=hi, p=p, detectable=stats.detectable_difference(x, y))
+            # sharp drops are small counts with ties and outliers: no normal model of their spread
+            detectable = stats.detectable_difference(x, y) if measure != "sharp_drops" else None
+            row.update(effect=effect, ci_low=lo, ci_high=hi, p=p, detectable=detectable)
             row["verdict"] = ("confirmed" if lo > 0 and p < 0.05 else
                               "refuted" if hi < 0 and p_reverse < 0.05 else "not shown at this number of runs")
         if first >= 6 and second <= 5 and measure == "success":
@@ -232,7 +234,8 @@ def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: l
             "\"at least as good\" claim, \"not shown\" means no significant difference either way. Detectable: the "
             "smallest true difference that this test, on this many runs spread as these are (normally, with their "
             "pooled standard deviation), finds at p < 0.05 four times in five: an effect well below it being "
-            "\"not shown\" says little.", ""]
+            "\"not shown\" says little, and for an \"at least as good\" claim it is the largest shortfall that "
+            "could go unseen (not given for sharp drops, small counts that no normal model fits).", ""]
     out += _claim_table(claims[:len(CLAIMS)])
     out += ["", f"A sharp drop: a generation whose population mean fitness (log.csv `mean_fitness`) falls more than "
             f"{100 * SHARP_DROP:.0f} % below the previous one's. Nearest-neighbour distance: the mean over the last "
@@ -241,15 +244,16 @@ def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: l
         out += ["", "## Beyond the paper: methods 9 and 10 (issue 13)", "",
                 f"Target: a mean success of at least {TARGET_PERCENT:.0f} % and above method 8 (one-sided rank test, "
                 "p < 0.05), at no more evaluations per generation than method 5; judged as the claims above.", "",
-                "| method | runs | mean success % [95 % CI] | mean >= target | evaluations per generation |",
-                "|---|---|---|---|---|"]
+                f"| method | runs | mean success % [95 % CI] | mean >= {TARGET_PERCENT:.0f} % | "
+                f"interval's low end >= {TARGET_PERCENT:.0f} % | evaluations per generation |",
+                "|---|---|---|---|---|---|"]
         most = {r["method"]: r["evaluations_per_generation"] for r in methods}
         for r in methods:
             if r["method"] in (9, 10):
                 cost = f"{most[r['method']]:,}" + (f" (method 5: {most[5]:,})" if 5 in most else "")
                 out.append(f"| {r['method']} | {r['runs']} | {100 * r['mean']:.1f} [{100 * r['ci_low']:.1f}, "
                            f"{100 * r['ci_high']:.1f}] | {'yes' if 100 * r['mean'] >= TARGET_PERCENT else 'no'} | "
-                           f"{cost} |")
+                           f"{'yes' if 100 * r['ci_low'] >= TARGET_PERCENT else 'no'} | {cost} |")
         out += [""] + _claim_table(claims[len(CLAIMS):])
     if pictures:
         out += ["", "## Figures", ""] + [f"![{alt}]({file})" for file, alt in pictures]

@@ -8,12 +8,17 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 for s in studies/paper studies/paper-planar studies/open; do
   [ -d "$s" ] || continue
-  for c in "$s"/m*-s*/; do
-    [ -f "$c/success.json" ] || continue
-    git add "$c"/{best.npz,cell.json,config.yaml,log.csv,patterns.csv,success.json}
-  done
-  # the reports from this checkout's code (a study started on older code writes its own older form)
-  python scripts/study.py --report "$s" > /dev/null
+  # the reports first, from this checkout's code (a study started on older code writes its own older
+  # form); then exactly the cells they count, so that a cell finishing meanwhile waits for the next commit
+  if ! python scripts/study.py --report "$s" > /dev/null; then
+    echo "$s: its report failed (above); nothing of it committed" >&2
+    continue
+  fi
+  python - "$s" <<'PY' | while read -r cell; do git add "$s/$cell"/{best.npz,cell.json,config.yaml,log.csv,patterns.csv,success.json}; done
+import csv, sys
+for row in csv.DictReader(open(f"{sys.argv[1]}/summary.csv")):
+    print(f"m{row['method']}-s{row['seed']}")
+PY
   for f in study.yaml report.md summary.csv methods.csv claims.csv fitness.png success.png patterns.png; do
     if [ -f "$s/$f" ]; then git add "$s/$f"; fi
   done

@@ -84,3 +84,27 @@ def test_a_stopped_run_resumes_to_the_same_policy(tmp_path):
     assert resumed["curve"] == whole["curve"] and resumed["per_trial"] == whole["per_trial"]
     a, b = (rl.PPO.load(tmp_path / run / "model.zip", device="cpu").policy.state_dict() for run in ("whole", "stopped"))
     assert all((a[k] == b[k]).all() for k in a)
+
+
+@pytest.mark.skipif(not HAVE_RL, reason="the [rl] extra (torch) is not installed")
+def test_runs_of_neighbouring_seeds_draw_other_episodes(tmp_path, monkeypatch):
+    """Robot i of a vector env seeded s starts from s + i: seeds 0 and 1 must not hand their runs the same
+    robots' episodes shifted by one."""
+    from khepmj import rl
+    from khepmj.world import World
+
+    seen = {}
+    real_reset = rl.KheperaVectorEnv.reset
+
+    def reset(self, *, seed=None, options=None):
+        seen.setdefault(self._run, []).append(seed)
+        return real_reset(self, seed=seed, options=options)
+    monkeypatch.setattr(rl.KheperaVectorEnv, "reset", reset)
+    world = World("paper", model="planar")
+    for s in (0, 1):
+        monkeypatch.setattr(rl.KheperaVectorEnv, "_run", s, raising=False)
+        rl.train(tmp_path / f"s{s}", world, {"budget": 256, "policy": "mlp17", "seed": s, "envs": 4,
+                                             "rollout_steps": 64, "reward": "shaped", "max_steps": 60,
+                                             "trials": 1, "curve_points": 1}, progress=lambda line: None)
+    robots = [{r + i for r in seen[s] if r is not None for i in range(4)} for s in (0, 1)]
+    assert robots[0] and robots[1] and not robots[0] & robots[1]

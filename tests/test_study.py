@@ -267,8 +267,10 @@ def test_methods_9_and_10_are_judged_against_method_8():
                        "seeds": [0, 1, 2, 3, 4], "preset": None, "generations": None, "test_seed": 0})()
     page = study_report.markdown("t", d, [], methods, claims, [])
     section = page.split("## Beyond the paper")[1]
-    assert "| 9 | 5 | 93.6" in section and "| yes |" in section  # 9's mean meets the 90 % target
-    assert "| 10 | 3 | 60.0" in section and "| no |" in section
+    row9 = next(line for line in section.splitlines() if line.startswith("| 9 | 5 | 93.6 ["))
+    assert "| yes | yes |" in row9  # 9's mean and its whole interval meet the 90 % target
+    row10 = next(line for line in section.splitlines() if line.startswith("| 10 | 3 | 60.0 ["))
+    assert "| no | no |" in row10
     # without methods 9 and 10 there is no such section
     plain = study_report.claim_rows(_cells({8: [0.6, 0.7]}))
     assert "Beyond the paper" not in study_report.markdown("t", d, [], study_report.method_rows(_cells({8: [0.6]})),
@@ -289,3 +291,4 @@ def test_detectable_difference_has_the_power_it_claims():
         assert stats.detectable_difference(np.r_[x, x], np.r_[y, y]) < d == stats.detectable_difference(x, y)
     assert stats.detectable_difference([1.0, 2.0], [0.0, 1.0]) == np.inf  # 2 vs 2: p is never below 1/6
     assert np.isnan(stats.detectable_difference([1.0], [0.0, 1.0]))
+    assert np.isnan(stats.detectable_difference([3.0] * 4, [3.0] * 4))  # no spread: no estimate
