@@ -217,15 +217,23 @@ def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: l
             "Success rate of a run: its best controller's share of goals reached in the test above. Interval: "
             "95 % percentile bootstrap over the runs (10,000 resamples, seeded).", "",
             "| method | runs | mean success % [95 % CI] | best % | worst % | mean wall time of a run | "
-            "evaluations per generation | paper: mean % | paper: best % |",
-            "|---|---|---|---|---|---|---|---|---|"]
+            "evaluations per generation | paper: mean % | paper: best % | paper's mean in our interval |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
     for r in methods:
         paper = PAPER.get(r["method"])
+        if paper:
+            inside = "yes" if 100 * r["ci_low"] <= paper[0] <= 100 * r["ci_high"] else "no"
+            theirs = f"{paper[0]:.1f} | {paper[1]} | {inside} |"
+        else:
+            none = "not in our copy" if r["method"] <= 8 else "beyond the paper"
+            theirs = f"{none} | {none} | |"
         out.append(f"| {r['method']} {NAMES[r['method']]} | {r['runs']} | {100 * r['mean']:.1f} "
                    f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] | {100 * r['best']:.1f} | "
                    f"{100 * r['worst']:.1f} | {_wall(r['mean_wall_seconds'])} | {r['evaluations_per_generation']:,} | "
-                   + (f"{paper[0]:.1f} | {paper[1]} |" if paper else "not in our copy | not in our copy |"))
-    out += ["", "The paper's Table 3 (methods 6-8) is not in our copy of the paper: no numbers to compare with.",
+                   + theirs)
+    out += ["", "The paper's Table 3 (methods 6-8) is not in our copy of the paper: no numbers to compare with. "
+            "Methods 1 and 2 are not a test of the paper: the default layout was chosen for their means to land "
+            "near its Table 1 (docs/REPRODUCTION.md).",
             "The paper's runs used its own layout (not available), 100 robots, 20 patterns and 100 or 1,000 "
             "generations.", "", "## The paper's claims", "",
             "Effect: the difference of the means (first minus second) with its 95 % bootstrap interval; p: one-sided "

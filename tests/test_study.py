@@ -271,6 +271,12 @@ def test_methods_9_and_10_are_judged_against_method_8():
     assert "| yes | yes |" in row9  # 9's mean and its whole interval meet the 90 % target
     row10 = next(line for line in section.splitlines() if line.startswith("| 10 | 3 | 60.0 ["))
     assert "| no | no |" in row10
+    # the paper's mean against our interval, where the paper has one
+    two = study_report.method_rows(_cells({2: [0.60, 0.65, 0.70], 5: [0.90, 0.92, 0.94], 9: [0.9, 0.8]}))
+    table = study_report.markdown("t", d, [], two, study_report.claim_rows([]), []).split("## The paper's claims")[0]
+    lines = {line.split(" ")[1]: line for line in table.splitlines() if line.startswith("| ") and "[" in line}
+    assert lines["2"].endswith("| 64.9 | 79 | yes |") and lines["5"].endswith("| 68.5 | 87 | no |")
+    assert lines["9"].endswith("| beyond the paper | beyond the paper | |")
     # without methods 9 and 10 there is no such section
     plain = study_report.claim_rows(_cells({8: [0.6, 0.7]}))
     assert "Beyond the paper" not in study_report.markdown("t", d, [], study_report.method_rows(_cells({8: [0.6]})),
