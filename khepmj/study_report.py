@@ -222,7 +222,8 @@ def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: l
     for r in methods:
         paper = PAPER.get(r["method"])
         if paper:
-            inside = "yes" if 100 * r["ci_low"] <= paper[0] <= 100 * r["ci_high"] else "no"
+            inside = ("" if r["runs"] < 2 else  # one run has no interval
+                      "yes" if 100 * r["ci_low"] <= paper[0] <= 100 * r["ci_high"] else "no")
             theirs = f"{paper[0]:.1f} | {paper[1]} | {inside} |"
         else:
             none = "not in our copy" if r["method"] <= 8 else "beyond the paper"
