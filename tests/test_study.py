@@ -278,7 +278,7 @@ def test_methods_9_and_10_are_judged_against_method_8():
     assert lines["2"].endswith("| 64.9 | 79 | yes |") and lines["5"].endswith("| 68.5 | 87 | no |")
     assert lines["9"].endswith("| beyond the paper | beyond the paper | |")
     one = study_report.method_rows(_cells({5: [0.9]}))
-    assert study_report.markdown("t", d, [], one, [], []).count("| 68.5 | 87 | |") == 1  # one run: no interval
+    assert study_report.markdown("t", d, [], one, [], []).count("| 68.5 | 87 |  |") == 1  # one run: no interval
     # without methods 9 and 10 there is no such section
     plain = study_report.claim_rows(_cells({8: [0.6, 0.7]}))
     assert "Beyond the paper" not in study_report.markdown("t", d, [], study_report.method_rows(_cells({8: [0.6]})),
