@@ -3,6 +3,7 @@
 methods:
 - 1
 - 2
+- 8
 seeds:
 - 0
 - 1
