@@ -53,7 +53,7 @@ def mann_whitney_greater(x, y) -> tuple[float, float, str]:
     both = np.concatenate([x, y])
     _, counts = np.unique(both, return_counts=True)
     if (counts == 1).all():
-        return u, _exact_upper(int(round(u)), n1, n2), "exact"
+        return u, float(_exact_tail(n1, n2)[int(round(u))]), "exact"
     n = n1 + n2
     ties = float((counts**3 - counts).sum())
     var = n1 * n2 / 12.0 * ((n + 1) - ties / (n * (n - 1)))
@@ -101,15 +101,10 @@ def detectable_difference(x, y, alpha: float = 0.05, power: float = 0.8, draws: 
 
 
 def _exact_tail(n1: int, n2: int) -> np.ndarray:
-    """P(U >= u) under the null, u = 0 .. n1 n2, for samples of n1 and n2 without ties."""
+    """P(U >= u) under the null, u = 0 .. n1 n2, for samples of n1 and n2 without ties (the counts are
+    whole numbers far below 2^53, so every tail sum is exact)."""
     dist = _null_counts(n1, n2)
     return dist[::-1].cumsum()[::-1] / dist.sum()
-
-
-def _exact_upper(u: int, n1: int, n2: int) -> float:
-    """P(U >= u) under the null for samples of n1 and n2 without ties."""
-    dist = _null_counts(n1, n2)
-    return float(dist[u:].sum() / dist.sum())
 
 
 def _null_counts(n1: int, n2: int) -> np.ndarray:

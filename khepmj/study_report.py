@@ -15,6 +15,7 @@ import numpy as np
 from khepmj import stats
 from khepmj.errors import KhepmjError
 from khepmj.paper_results import NAMES, PAPER
+from khepmj.patterns import pairwise_mm
 from khepmj.runs import RunDir, atomic_write
 from khepmj.study_folder import CELL, STUDY, SUCCESS, finished_cells, load_definition, read_json
 
@@ -60,7 +61,7 @@ def nearest_neighbour_mm(patterns: np.ndarray) -> float:
     """Mean distance from each pattern to its nearest other one (NaN for fewer than two)."""
     if len(patterns) < 2:
         return math.nan
-    d = np.hypot(*(patterns[:, None, :2] - patterns[None, :, :2]).transpose(2, 0, 1))
+    d = pairwise_mm(patterns[:, :2])
     np.fill_diagonal(d, np.inf)
     return float(d.min(axis=1).mean())
 
