@@ -29,6 +29,10 @@ for r in studies/rl/ppo-*/ studies/rl/m*-s*/; do
   if [ -f "$r/result.json" ]; then git add "$r"/{config.json,curve.json,result.json,model.zip}; fi
   if [ -f "$r/steps.json" ]; then git add "$r/steps.json"; [ ! -f "$r/config.yaml" ] || git add "$r/config.yaml"; fi
 done
+# and its report, from the runs just added (scripts/rl_report.py)
+if [ -d studies/rl ] && python scripts/rl_report.py studies/rl > /dev/null; then
+  git add studies/rl/{report.md,summary.csv,curve.png}
+fi
 n=$(git diff --cached --name-only | grep -c "success.json" || true)
 if ! git diff --cached --quiet; then
   git commit -qm "${1:-studies: finished cells ($n new)}"

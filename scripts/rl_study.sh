@@ -9,7 +9,8 @@
 # studies/paper-planar/m*-s* are the planar cells (scripts/paper_study.sh): the replay refuses a log it does
 # not reproduce. The method 2 and 8 counts of 2026-12-14 are already in studies/rl/m*-s*/ (skipped; the
 # method 8 ones, made before their planar cells existed, are made again, checked, once those exist).
-# Needs the [rl] extra (README). Results under studies/rl/ (small JSON files; model.zip is ~100 kB).
+# Needs the [rl] extra (README). Results under studies/rl/ (small JSON files; model.zip is ~100 kB), read
+# into studies/rl/report.md by scripts/rl_report.py.
 # POLICIES (default "mlp17 64x64") picks the PPO runs and REPLAYS=0 skips the replays, so that two shards
 # can share two cores: POLICIES=mlp17 bash scripts/rl_study.sh & POLICIES=64x64 REPLAYS=0 bash scripts/rl_study.sh
 set -euo pipefail
@@ -28,7 +29,7 @@ for seed in 0 1 2; do
       --seed "$seed" --arena paper --model planar
   done
 done
-[ "$REPLAYS" = 1 ] || exit 0
+[ "$REPLAYS" = 1 ] || { "$PYTHON" scripts/rl_report.py "$OUT"; exit 0; }
 # methods 2 and 8 as the paper study runs them (planar robot, its configs), replayed and counted; where the
 # study has the cell, its log.csv checks the replay generation by generation (a count made before the
 # cell existed is made again, checked, once it does)
@@ -53,4 +54,6 @@ PY
     mv "$cell/steps.json.tmp" "$cell/steps.json"
   done
 done
+# report.md, summary.csv and curve.png from the JSON above (khepmj.rl_report)
+"$PYTHON" scripts/rl_report.py "$OUT"
 echo "done: $OUT"

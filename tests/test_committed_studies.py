@@ -20,3 +20,13 @@ def test_a_committed_report_regenerates_from_its_cells(study, tmp_path):
     write_report(copy)
     for name in TABLES:
         assert (copy / name).read_bytes() == (study / name).read_bytes(), f"{study.relative_to(ROOT)}/{name}"
+
+
+def test_the_committed_rl_report_regenerates_from_its_runs(tmp_path):
+    from khepmj.rl_report import write_report
+
+    copy = tmp_path / "rl"
+    shutil.copytree(ROOT / "studies/rl", copy, ignore=shutil.ignore_patterns("model.zip", "*.log"))
+    write_report(copy)
+    for name in ("report.md", "summary.csv"):
+        assert (copy / name).read_bytes() == (ROOT / "studies/rl" / name).read_bytes(), f"studies/rl/{name}"
