@@ -6,6 +6,7 @@ the key naming what is resampled (a method, a claim), so an interval never chang
 other methods join the study.
 """
 
+import itertools
 import math
 
 import numpy as np
@@ -43,9 +44,11 @@ def bootstrap_difference(x, y, key=(), resamples: int = RESAMPLES) -> tuple[floa
 def mann_whitney_greater(x, y) -> tuple[float, float, str]:
     """One-sided Mann-Whitney U test of "x tends to be larger than y": (U of x, p-value, method).
 
-    Exact (the permutation distribution of U) when no value is tied, else the normal
-    approximation with tie correction and continuity correction. U counts the pairs with
-    x > y, ties as one half.
+    Exact (the permutation distribution of U) when no value is tied; with ties, exact too where the
+    arrangements of the pooled values number at most EXACT_ARRANGEMENTS (every split of them enumerated, ties
+    as they fell: a normal approximation can give small samples a p below any the test could reach), else
+    the normal approximation with tie correction and continuity correction. U counts the pairs with x > y,
+    ties as one half.
     """
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     n1, n2 = len(x), len(y)
@@ -54,6 +57,8 @@ def mann_whitney_greater(x, y) -> tuple[float, float, str]:
     _, counts = np.unique(both, return_counts=True)
     if (counts == 1).all():
         return u, float(_exact_tail(n1, n2)[int(round(u))]), "exact"
+    if math.comb(n1 + n2, n1) <= EXACT_ARRANGEMENTS:
+        return u, _exact_tail_with_ties(both, n1, u), "exact, ties"
     n = n1 + n2
     ties = float((counts**3 - counts).sum())
     var = n1 * n2 / 12.0 * ((n + 1) - ties / (n * (n - 1)))
@@ -63,12 +68,26 @@ def mann_whitney_greater(x, y) -> tuple[float, float, str]:
     return u, 0.5 * math.erfc(z / math.sqrt(2.0)), "normal"
 
 
+EXACT_ARRANGEMENTS = 200_000  # C(20, 10) = 184,756: two samples of 10 stay exact (~0.1 s)
+
+
+def _exact_tail_with_ties(both: np.ndarray, n1: int, u: float) -> float:
+    """P(U >= u) over every way of taking n1 of the pooled values as x (U of a split is the sum of its
+    midranks less n1 (n1 + 1) / 2; twice the midranks are whole numbers, so the comparison is exact)."""
+    less = (both[:, None] > both[None, :]).sum(axis=1)
+    equal = (both[:, None] == both[None, :]).sum(axis=1)
+    twice_rank = 2 * less + equal + 1
+    splits = np.array(list(itertools.combinations(range(len(both)), n1)), dtype=np.intp)
+    twice_u = twice_rank[splits].sum(axis=1) - n1 * (n1 + 1)
+    return float((twice_u >= round(2 * u)).mean())
+
+
 def detectable_difference(x, y, alpha: float = 0.05, power: float = 0.8, draws: int = 4000) -> float:
     """The smallest true difference of means that the one-sided rank test above, on samples the sizes of x
     and y, finds at p < alpha with probability `power`, if runs spread normally with these runs' pooled
     standard deviation: found by simulating that test on `draws` seeded pairs of normal samples (the same
     draws for every difference tried, so the power rises with it and bisection finds it). The test is taken
-    exact, as without ties (with ties mann_whitney_greater's normal approximation cuts a little earlier).
+    exact, as without ties (with ties the exact test's steps fall a little differently).
     NaN below 2 runs each or with no spread at all (no estimate); infinite where no outcome of so few runs
     reaches p < alpha.
     """

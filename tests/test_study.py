@@ -1,6 +1,7 @@
 """Studies: a grid of runs that resumes after SIGKILL, a report that regenerates and refuses mixed simulators."""
 
 import csv
+import itertools
 import json
 import shutil
 import signal
@@ -191,14 +192,24 @@ def test_mann_whitney():
     u, p, how = stats.mann_whitney_greater(x, y)
     assert (u, how) == (12.0, "exact") and p == pytest.approx(1 / 35)
     assert stats.mann_whitney_greater(y, x)[1] == pytest.approx(1.0)
+    # with ties, small samples stay exact: every split of the pooled values, counted by brute force here
+    a, b = [0.42, 0.477, 0.59, 0.16], [0.16, 0.16, 0.312]
+    u, p, how = stats.mann_whitney_greater(a, b)
+    both = np.array(a + b)
+    splits = [np.array(c) for c in itertools.combinations(range(7), 4)]
+    us = [sum((xi > yj) + 0.5 * (xi == yj) for xi in both[c] for yj in np.delete(both, c)) for c in splits]
+    assert how == "exact, ties" and u == 10.0 and p == np.mean(np.array(us) >= u) == pytest.approx(4 / 35)
+    # 3 runs that beat 3 tied ones: the best that 3 against 3 can show, 1/20, not the normal approximation's 0.038
+    assert stats.mann_whitney_greater([0.42, 0.477, 0.59], [0.16, 0.16, 0.312])[1] == pytest.approx(1 / 20)
     scipy_stats = pytest.importorskip("scipy.stats")
     rng = np.random.default_rng(3)
-    for tied in (False, True):
-        a, b = rng.normal(0.5, 1, 9), rng.normal(0, 1, 10)
+    for tied, n in ((False, 10), (True, 13)):  # 13 + 13 tied: too many splits to count, the normal approximation
+        a, b = rng.normal(0.5, 1, n - 1), rng.normal(0, 1, n)
         if tied:
             a, b = np.round(a), np.round(b)
         want = scipy_stats.mannwhitneyu(a, b, alternative="greater", method="asymptotic" if tied else "exact")
         assert stats.mann_whitney_greater(a, b)[1] == pytest.approx(want.pvalue, rel=1e-9)
+    assert stats.mann_whitney_greater(a, b)[2] == "normal"
 
 
 def test_a_study_simulates_the_robot_its_config_names(tmp_path):
