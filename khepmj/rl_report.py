@@ -42,32 +42,43 @@ def rows(folder: Path) -> list[dict]:
     run instead (noted)."""
     out = []
     for d in sorted(folder.iterdir()):
-        m = _PPO.fullmatch(d.name)
-        if m and (d / "result.json").is_file():
-            r = _read(d / "result.json")
-            for mark in MARKS:
-                point = ppo_at(r["curve"], mark)
-                if point:
-                    out.append({"learner": f"PPO {m['policy']}", "seed": int(m["seed"]), "mark": mark,
-                                "env_steps": point[0], "success_rate": point[1], "checked": "", "note": ""})
-        m = _REPLAY.fullmatch(d.name)
-        if m and (d / "steps.json").is_file():
-            s = _read(d / "steps.json")
-            learner, seed = f"method {int(m['method'])}", int(m["seed"])
-            # the replay matched the run's own log.csv generation by generation (0: no log to check)
-            checked = s["generations_checked_against_log"] == s["generations"]
-            note = f"{s['generations_checked_against_log']}/{s['generations']} generations checked against log.csv"
-            reached = {a["mark"]: a for a in s["at_marks"]}
-            for mark in MARKS:
-                if mark in reached:
-                    a = reached[mark]
-                    out.append({"learner": learner, "seed": seed, "mark": mark, "env_steps": a["env_steps"],
-                                "success_rate": a["success_rate"], "checked": checked,
-                                "note": f"generation {a['generation']}; {note}"})
-                elif "full_run_success_rate" in s:
-                    out.append({"learner": learner, "seed": seed, "mark": mark, "env_steps": s["env_steps_total"],
-                                "success_rate": s["full_run_success_rate"], "checked": checked,
-                                "note": f"the whole run ({s['generations']} generations) ends before the mark; {note}"})
+        try:
+            out += _rows_of(d)
+        except (KeyError, TypeError, IndexError) as e:
+            raise KhepmjError(f"{d}: its JSON lacks {e} (not written by scripts/rl_baseline.py or "
+                              "scripts/env_steps.py?)") from None
+    return out
+
+
+def _rows_of(d: Path) -> list[dict]:
+    """The rows of one folder: a finished PPO run, a replay, or nothing (any other folder or file)."""
+    out = []
+    m = _PPO.fullmatch(d.name)
+    if m and (d / "result.json").is_file():
+        r = _read(d / "result.json")
+        for mark in MARKS:
+            point = ppo_at(r["curve"], mark)
+            if point:
+                out.append({"learner": f"PPO {m['policy']}", "seed": int(m["seed"]), "mark": mark,
+                            "env_steps": point[0], "success_rate": point[1], "checked": "", "note": ""})
+    m = _REPLAY.fullmatch(d.name)
+    if m and (d / "steps.json").is_file():
+        s = _read(d / "steps.json")
+        learner, seed = f"method {int(m['method'])}", int(m["seed"])
+        # the replay matched the run's own log.csv generation by generation (0: no log to check)
+        checked = s["generations_checked_against_log"] == s["generations"]
+        note = f"{s['generations_checked_against_log']}/{s['generations']} generations checked against log.csv"
+        reached = {a["mark"]: a for a in s["at_marks"]}
+        for mark in MARKS:
+            if mark in reached:
+                a = reached[mark]
+                out.append({"learner": learner, "seed": seed, "mark": mark, "env_steps": a["env_steps"],
+                            "success_rate": a["success_rate"], "checked": checked,
+                            "note": f"generation {a['generation']}; {note}"})
+            elif "full_run_success_rate" in s:
+                out.append({"learner": learner, "seed": seed, "mark": mark, "env_steps": s["env_steps_total"],
+                            "success_rate": s["full_run_success_rate"], "checked": checked,
+                            "note": f"the whole run ({s['generations']} generations) ends before the mark; {note}"})
     return out
 
 

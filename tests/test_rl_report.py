@@ -81,3 +81,6 @@ def test_a_broken_json_names_its_file(tmp_path):
     (tmp_path / "ppo-64x64-s0" / "result.json").write_text("{not json")
     with pytest.raises(KhepmjError, match="ppo-64x64-s0/result.json: not readable JSON"):
         write_report(tmp_path)
+    (tmp_path / "ppo-64x64-s0" / "result.json").write_text('{"success_rate": 0.5}')
+    with pytest.raises(KhepmjError, match="ppo-64x64-s0: its JSON lacks 'curve'"):
+        write_report(tmp_path)
