@@ -68,7 +68,7 @@ def mann_whitney_greater(x, y) -> tuple[float, float, str]:
     return u, 0.5 * math.erfc(z / math.sqrt(2.0)), "normal"
 
 
-EXACT_ARRANGEMENTS = 200_000  # C(20, 10) = 184,756: two samples of 10 stay exact (~0.1 s)
+EXACT_ARRANGEMENTS = 200_000  # C(20, 10) = 184,756: two samples of 10 stay exact (~0.2 s)
 
 
 def _exact_tail_with_ties(both: np.ndarray, n1: int, u: float) -> float:
