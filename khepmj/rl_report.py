@@ -89,6 +89,20 @@ def _read(path: Path) -> dict:
         raise KhepmjError(f"{path}: not readable JSON ({e})") from None
 
 
+def _ppo_curves(folder: Path) -> dict:
+    """{run folder name: (policy, learning curve)} of the finished PPO runs, the one reading of result.json
+    that the report and the figure share."""
+    out = {}
+    for d in sorted(folder.iterdir()):
+        m = _PPO.fullmatch(d.name)
+        if m and (d / "result.json").is_file():
+            try:
+                out[d.name] = (m["policy"], _read(d / "result.json")["curve"])
+            except (KeyError, TypeError) as e:
+                raise KhepmjError(f"{d}: its JSON lacks {e} (not written by scripts/rl_baseline.py?)") from None
+    return out
+
+
 def _learners(table: list) -> list[str]:
     order = lambda name: (not name.startswith("PPO"), name)  # noqa: E731  PPO first, then the methods
     return sorted({r["learner"] for r in table}, key=order)
@@ -113,12 +127,13 @@ def write_report(folder: Path) -> Path:
     for r in table:
         w.writerow({**r, "success_rate": f"{r['success_rate']:.3f}"})
     atomic_write(folder / "summary.csv", buf.getvalue().encode())
-    _curve_figure(folder, table)
-    atomic_write(folder / "report.md", _markdown(folder, table).encode())
+    curves = _ppo_curves(folder)
+    _curve_figure(folder, table, curves)
+    atomic_write(folder / "report.md", _markdown(table, curves).encode())
     return folder / "report.md"
 
 
-def _markdown(folder: Path, table: list) -> str:
+def _markdown(table: list, curves: dict) -> str:
     learners = _learners(table)
     lines = ["# PPO beside methods 2 and 8 at equal environment steps", "",
              "Success rate on the paper's test (100 start points x 10 trials, greedy PPO actions), at the "
@@ -153,26 +168,22 @@ def _markdown(folder: Path, table: list) -> str:
         if tests:
             lines += tests + [""]
     lines += ["## PPO's learning curves", "", "| run | peak (env steps) | last point |", "|---|---|---|"]
-    for d in sorted(folder.glob("ppo-*")):
-        if (d / "result.json").is_file():
-            curve = _read(d / "result.json")["curve"]
-            best = max(curve, key=lambda p: p[1])
-            lines.append(f"| {d.name} | {best[1]:.3f} ({best[0]:,}) | {curve[-1][1]:.3f} ({curve[-1][0]:,}) |")
+    for name, (_, curve) in curves.items():
+        best = max(curve, key=lambda p: p[1])
+        lines.append(f"| {name} | {best[1]:.3f} ({best[0]:,}) | {curve[-1][1]:.3f} ({curve[-1][0]:,}) |")
     lines += ["", "![success rate against environment steps](curve.png)", "",
               "Every row, with its exact step count and notes, is in summary.csv.", ""]
     return "\n".join(lines)
 
 
-def _curve_figure(folder: Path, table: list) -> None:
+def _curve_figure(folder: Path, table: list, curves: dict) -> None:
     fig = Figure(figsize=(7, 4.2), dpi=110)
     ax = fig.add_subplot()
     colours = {}
-    for d in sorted(folder.glob("ppo-*")):
-        if (d / "result.json").is_file():
-            policy = _PPO.fullmatch(d.name)["policy"]
-            colour = colours.setdefault(f"PPO {policy}", f"C{len(colours)}")
-            curve = np.asarray(_read(d / "result.json")["curve"], dtype=float)
-            ax.plot(curve[:, 0] / 1e6, curve[:, 1], color=colour, alpha=0.7, lw=1.2)
+    for policy, curve in curves.values():
+        colour = colours.setdefault(f"PPO {policy}", f"C{len(colours)}")
+        curve = np.asarray(curve, dtype=float)
+        ax.plot(curve[:, 0] / 1e6, curve[:, 1], color=colour, alpha=0.7, lw=1.2)
     for name in _learners(table):
         colour = colours.setdefault(name, f"C{len(colours)}")
         if not name.startswith("PPO"):
