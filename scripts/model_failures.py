@@ -10,6 +10,9 @@ Two measurements, both noise-free so that only the physics differs:
    turned 0.01 rad (pinned), and the share within 40 mm of a wall or obstacle.
 2. **Backing into a wall.** A robot on arena/empty.xml backed for 100 steps into the +x wall from
    angles between its rear and the wall's normal: where its heading settles against the wall.
+3. **How it meets the wall.** The same backing, stepped in MuJoCo directly: the share of the steps
+   in which the chassis touches the wall, and for the wheeled robot the share of those in which a
+   wheel is off the floor, and its largest pitch (the planar base cannot tip).
 
     python scripts/model_failures.py studies/paper --method 2 --json docs/model-failures.json
 """
@@ -74,6 +77,45 @@ def backing(model: str) -> list[float]:
     return [round(float(np.degrees(-a)), 2) for a in off]
 
 
+def bouncing(model: str) -> dict:
+    """Per start angle of the backing probe: share of steps touching the wall; for wheels, the share
+    of those with a wheel off the floor, and the largest pitch (degrees)."""
+    import mujoco
+
+    from khepmj.motion import WHEEL_SPEED_RAD_S
+    from khepmj.world import ROBOT_PREFIX, World
+
+    world = World("empty", model=model)
+    m, d = world.model, mujoco.MjData(world.model)
+    chassis = m.geom(ROBOT_PREFIX + "chassis").id
+    wheels = ({m.geom(ROBOT_PREFIX + n).id for n in ("wheel_left", "wheel_right")} if model == "wheeled"
+              else set())
+    back = world.motor_ctrl(np.array([[-1.0, -1.0]]) * WHEEL_SPEED_RAD_S)[0]  # action 1: back, no noise
+    rows = {"wall_share": [], "wheel_off_share": [], "max_pitch_deg": []}
+    for deg in BACK_ANGLES_DEG:
+        mujoco.mj_resetData(m, d)
+        q = world.base_qpos
+        d.qpos[q:q + world.pose_nq] = world.pose_qpos(900.0, 500.0, np.pi - np.radians(deg))
+        at_wall = off = 0
+        pitch = 0.0
+        for _ in range(BACK_STEPS):
+            d.ctrl[:] = back
+            mujoco.mj_step(m, d)
+            touching = {g for c in d.contact[:d.ncon] for g in (c.geom1, c.geom2)}
+            floor = {g for c in d.contact[:d.ncon] if chassis not in (c.geom1, c.geom2)
+                     for g in (c.geom1, c.geom2)}
+            if chassis in touching:
+                at_wall += 1
+                off += not wheels <= floor
+            if model == "wheeled":
+                w, x, y, z = d.qpos[q + 3:q + 7]
+                pitch = max(pitch, abs(float(np.degrees(np.arcsin(np.clip(2 * (w * y - z * x), -1, 1))))))
+        rows["wall_share"].append(round(at_wall / BACK_STEPS, 2))
+        rows["wheel_off_share"].append(round(off / at_wall, 2) if at_wall else 0.0)
+        rows["max_pitch_deg"].append(round(pitch, 2))
+    return rows
+
+
 def main(argv=None):
     args = parse(argv)
     from khepmj.protocol import test_jobs
@@ -103,15 +145,18 @@ def main(argv=None):
     summary = {m: {k: float(np.median([r[m][k] for r in rows])) for k in ("success_rate", "pinned_share",
                                                                           "near_wall_share")} for m in MODELS}
     back = {m: backing(m) for m in MODELS}
+    bounce = {m: bouncing(m) for m in MODELS}
     print("median over cells: " + "  ".join(
         f"{m} success {summary[m]['success_rate']:.2f}, pinned {summary[m]['pinned_share']:.2f}, near a wall "
         f"{summary[m]['near_wall_share']:.2f}" for m in MODELS))
     for m in MODELS:
-        print(f"backed into a wall from {list(BACK_ANGLES_DEG)} deg, {m} settles at {back[m]} deg")
+        print(f"backed into a wall from {list(BACK_ANGLES_DEG)} deg, {m} settles at {back[m]} deg; touches the "
+              f"wall in {bounce[m]['wall_share']} of the steps, a wheel off the floor in "
+              f"{bounce[m]['wheel_off_share']} of those, pitch up to {bounce[m]['max_pitch_deg']} deg")
     if args.json:
         args.json.write_text(json.dumps({"study": str(args.study), "method": args.method, "arena": args.arena,
                                          "noise": False, "trials": 1, "cells": rows, "median": summary,
-                                         "back_angles_deg": list(BACK_ANGLES_DEG), "backed_settles_deg": back},
+                                         "back_angles_deg": list(BACK_ANGLES_DEG), "backed_settles_deg": back, "backed_contact": bounce},
                                         indent=1) + "\n")
     return 0
 

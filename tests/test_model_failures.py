@@ -24,3 +24,11 @@ def test_a_folder_without_cells_is_refused_in_one_line(tmp_path):
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert r.stderr.strip().splitlines() == [f"error: {tmp_path}: no finished cells of method 2 (m2-sK with "
                                              "best.npz and success.json)"]
+
+
+def test_backed_into_a_wall_the_wheeled_robot_tips_and_bounces_the_planar_base_stays_pressed():
+    wheeled, planar = model_failures.bouncing("wheeled"), model_failures.bouncing("planar")
+    # the wheeled robot lifts a wheel in most steps it touches the wall, and leaves the wall often
+    assert min(wheeled["wheel_off_share"]) > 0.5 and min(wheeled["max_pitch_deg"]) > 2.0, wheeled
+    assert max(wheeled["wall_share"]) < min(planar["wall_share"]) - 0.1, (wheeled, planar)
+    assert planar["wheel_off_share"] == [0.0] * len(planar["wall_share"]) and max(planar["max_pitch_deg"]) == 0.0
