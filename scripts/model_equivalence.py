@@ -18,7 +18,7 @@ The issue's full check (best controllers of methods 2, 5, 8 within 5 points on b
 finished cells of studies on either model (each best controller tested on both, with the study's
 own test seed, so that its own model's rate is the one its success.json records):
 
-    python scripts/model_equivalence.py --studies studies/paper studies/paper-planar --methods 1 2 \
+    python scripts/model_equivalence.py --studies studies/paper studies/paper-planar --methods 1 2 \\
         --trials 10 --json docs/equivalence-paper.json
 """
 
