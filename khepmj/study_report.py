@@ -239,7 +239,7 @@ def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: l
             "The paper's runs used its own layout (not available), 100 robots, 20 patterns and 100 or 1,000 "
             "generations.", "", "## The paper's claims", "",
             "Effect: the difference of the means (first minus second) with its 95 % bootstrap interval; p: one-sided "
-            "Mann-Whitney U (exact without ties, else normal with tie correction). Confirmed: the interval excludes 0 "
+            "Mann-Whitney U (exact, ties included, up to 10 runs against 10; beyond, normal with tie correction). Confirmed: the interval excludes 0 "
             "in the claimed direction and p < 0.05; refuted: both hold in the opposite direction. For an "
             "\"at least as good\" claim, \"not shown\" means no significant difference either way. Detectable: the "
             "smallest true difference that this test, on this many runs spread as these are (normally, with their "
