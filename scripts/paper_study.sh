@@ -6,7 +6,8 @@
 #   nohup bash scripts/paper_study.sh > studies/paper_study.log 2>&1 &
 # The wheeled robot (the default), because the planar one, cheaper by 2.2x, did not evolve the same:
 # 10 runs of method 2 gave 66.9 % on wheels and 47.3 % on the planar base, intervals apart
-# (docs/REPRODUCTION.md). About 75 hours of 2 cores in all (docs/PERFORMANCE.md).
+# (docs/REPRODUCTION.md). About 75 hours of 2 cores in all (docs/PERFORMANCE.md); what the issues require
+# comes first (steps 1-7), the optional last (step 8).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # each study writes a line to the log per cell started, resumed or done, with the time left
@@ -25,7 +26,10 @@ wait $! || echo "step 3 stopped (it needs the [rl] extra, README); the studies g
 study --methods 3,4,5,10 --seeds 0-4 --out studies/paper
 # 5. the cheap methods on arena/open.xml: how the verdicts move with the layout (about 5 h)
 study --methods 1,2,6,7,8,9 --seeds 0-9 --arena open --out studies/open
-# 6. the dear methods to 10 runs (about 25 h)
-study --methods 3,4,5,10 --seeds 0-9 --out studies/paper
+# 6. method 10 to the 10 runs issue 13 asks for (about 5 h)
+study --methods 10 --seeds 0-9 --out studies/paper
 # 7. method 10 on arena/open.xml beside the others there (issue 13; about 12 h)
 study --methods 10 --seeds 0-9 --arena open --out studies/open
+# 8. methods 3, 4 and 5 to 10 runs, which issue 12 asks for "if the compute allows" (about 20 h): last,
+#    after everything the issues require
+study --methods 3,4,5,10 --seeds 0-9 --out studies/paper
