@@ -1,4 +1,5 @@
-"""A study's figures (matplotlib Agg): success by method, fitness over generations, patterns of 3 beside 4."""
+"""A study's figures (matplotlib Agg): success by method, fitness over generations, patterns of 3 beside 4,
+and where each method's runs fail among the test's start points."""
 
 from pathlib import Path
 
@@ -17,6 +18,9 @@ def write_all(root: Path, d, cells: list, methods: list) -> list:
     have = {c["method"] for c in cells}
     if {3, 4} <= have:
         out.append(("patterns.png", patterns_figure(root / "patterns.png", d, cells)))
+    caption = points_figure(root / "points.png", d, cells)
+    if caption:
+        out.append(("points.png", caption))
     return out
 
 
@@ -96,3 +100,38 @@ def patterns_figure(path: Path, d, cells: list) -> str:
     fig.tight_layout()
     _save(fig, path)
     return "patterns of the last generation, method 3 beside method 4 (the paper's Fig. 8 and 9)"
+
+
+def points_figure(path: Path, d, cells: list) -> str | None:
+    """A panel per method: the arena with each test start coloured by its share of the method's trials that
+    reached the goal (all runs together), ticked with its heading."""
+    from khepmj.study_report import start_point_shares
+    from khepmj.world import World
+
+    found = {m: start_point_shares(cells, m) for m in sorted({c["method"] for c in cells})}
+    found = {m: f for m, f in found.items() if f is not None}
+    if not found:
+        return None
+    world = World(d.arena)
+    cols = min(5, len(found))
+    rows = -(-len(found) // cols)
+    fig = Figure(figsize=(2.5 * cols + 1.0, 2.7 * rows), dpi=100)
+    dots = None
+    for i, (m, (points, shares)) in enumerate(found.items()):
+        ax = fig.add_subplot(rows, cols, i + 1)
+        draw_arena(ax, world)
+        dots = ax.scatter(points[:, 0], points[:, 1], c=100 * shares.mean(axis=0), cmap="RdYlGn", vmin=0,
+                          vmax=100, s=16, edgecolors="black", linewidths=0.3, zorder=3)
+        ax.quiver(points[:, 0], points[:, 1], np.cos(points[:, 2]), np.sin(points[:, 2]), angles="xy",
+                  scale_units="xy", scale=1 / 30, width=0.004, color="black", zorder=4)
+        ax.set_title(f"method {m} ({len(shares)} run{'s' if len(shares) > 1 else ''}): {100 * shares.mean():.1f} %",
+                     fontsize=8)
+        ax.set_xticks([])
+        ax.set_yticks([])
+        ax.set_xlabel("")
+        ax.set_ylabel("")
+    fig.subplots_adjust(left=0.01, right=0.86, bottom=0.02, top=0.92, wspace=0.06, hspace=0.16)
+    bar = fig.colorbar(dots, cax=fig.add_axes([0.89, 0.12, 0.015, 0.76]))
+    bar.set_label("goals reached from the start, % of the method's trials", fontsize=8)
+    _save(fig, path)
+    return "where each method fails: every test start's share of goals reached, over the method's runs"

@@ -74,9 +74,14 @@ def load_cells(root: Path) -> list:
         last = [r for r in run.patterns() if log and int(r["generation"]) == int(log[-1]["generation"])]
         pats = np.array([[float(r["x_mm"]), float(r["y_mm"]), float(r["heading"])] for r in last]).reshape(-1, 3)
         prov = read_json(path / CELL) if (path / CELL).is_file() else {}
+        success = read_json(path / SUCCESS)
         cells.append({
             "method": method, "seed": seed, "name": path.name,
-            "success_rate": float(read_json(path / SUCCESS)["success_rate"]),
+            "success_rate": float(success["success_rate"]),
+            # the test's start points and how many of its trials reached the goal from each
+            "points": np.asarray(success.get("points", []), dtype=float).reshape(-1, 3),
+            "per_point": np.asarray(success.get("per_point", []), dtype=float),
+            "test_trials": int(success.get("trials", 0)),
             "generations": len(log),
             "evaluations": sum(int(r["evaluations"]) for r in log),
             # the most any generation ran (methods 9-10 grow as their archive fills)
@@ -239,7 +244,8 @@ def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: l
             "The paper's runs used its own layout (not available), 100 robots, 20 patterns and 100 or 1,000 "
             "generations.", "", "## The paper's claims", "",
             "Effect: the difference of the means (first minus second) with its 95 % bootstrap interval; p: one-sided "
-            "Mann-Whitney U (exact, ties included, up to 10 runs against 10; beyond, normal with tie correction). Confirmed: the interval excludes 0 "
+            "Mann-Whitney U (exact, ties included, up to 10 runs against 10; beyond, normal with tie correction). "
+            "Confirmed: the interval excludes 0 "
             "in the claimed direction and p < 0.05; refuted: both hold in the opposite direction. For an "
             "\"at least as good\" claim, \"not shown\" means no significant difference either way. Detectable: the "
             "smallest true difference that this test, on this many runs spread as these are (normally, with their "
@@ -265,9 +271,41 @@ def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: l
                            f"{100 * r['ci_high']:.1f}] | {'yes' if 100 * r['mean'] >= TARGET_PERCENT else 'no'} | "
                            f"{'yes' if 100 * r['ci_low'] >= TARGET_PERCENT else 'no'} | {cost} |")
         out += [""] + _claim_table(claims[len(CLAIMS):])
+    out += _where_they_fail(methods, cells)
     if pictures:
         out += ["", "## Figures", ""] + [f"![{alt}]({file})" for file, alt in pictures]
     return "\n".join(out) + "\n"
+
+
+def start_point_shares(cells: list, method: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """(points (P, 3), shares (runs, P)): each run's share of trials reaching the goal from each test start,
+    for the runs of a method that share one set of start points (None if they do not)."""
+    mine = [c for c in cells if c["method"] == method and c["test_trials"] > 0 and len(c["per_point"])]
+    if not mine or any(not np.array_equal(c["points"], mine[0]["points"]) for c in mine):
+        return None
+    return mine[0]["points"], np.array([c["per_point"] / c["test_trials"] for c in mine])
+
+
+def _where_they_fail(methods: list, cells: list) -> list:
+    rows = []
+    for r in methods:
+        found = start_point_shares(cells, r["method"])
+        if found is None:
+            continue
+        points, shares = found
+        mean = shares.mean(axis=0)
+        hardest = ", ".join(f"({points[i, 0]:.0f}, {points[i, 1]:.0f}): {100 * mean[i]:.0f} %"
+                            for i in np.argsort(mean, kind="stable")[:3])
+        rows.append(f"| {r['method']} | {len(shares)} | {int((shares == 1).all(axis=0).sum())} | "
+                    f"{int((shares == 0).all(axis=0).sum())} | {int((mean < 0.5).sum())} | {hardest} |")
+    if not rows:
+        return []
+    return ["", "## Where the runs fail", "",
+            "Per method, over its runs' tests: the start points that every run reached in every trial, those that "
+            "no run reached in any, those reached in under half of all the method's trials, and the three hardest "
+            "(x, y in mm: share of the method's trials reaching the goal). points.png draws every start's share.",
+            "", "| method | runs | starts always reached | starts never reached | starts reached under half the "
+            "time | hardest starts |", "|---|---|---|---|---|---|"] + rows
 
 
 def _claim_table(claims: list) -> list:

@@ -156,7 +156,8 @@ def main(argv=None):
     if args.json:
         args.json.write_text(json.dumps({"study": str(args.study), "method": args.method, "arena": args.arena,
                                          "noise": False, "trials": 1, "cells": rows, "median": summary,
-                                         "back_angles_deg": list(BACK_ANGLES_DEG), "backed_settles_deg": back, "backed_contact": bounce},
+                                         "back_angles_deg": list(BACK_ANGLES_DEG), "backed_settles_deg": back,
+                                         "backed_contact": bounce},
                                         indent=1) + "\n")
     return 0
 

@@ -61,7 +61,7 @@ def study(tmp_path_factory):
 
 def test_study_folder(study):
     for name in ("study.yaml", "summary.csv", "methods.csv", "claims.csv", "report.md", "success.png",
-                 "fitness.png"):
+                 "fitness.png", "points.png"):
         assert (study / name).stat().st_size > 0, name
     rows = _summary(study, drop=())
     assert [(int(r["method"]), int(r["seed"])) for r in rows] == [(2, 0), (2, 1), (8, 0), (8, 1)]
@@ -122,6 +122,20 @@ def test_mean_and_interval_from_the_cells(study):
     assert (float(row["ci_low"]), float(row["ci_high"])) == pytest.approx((lo, hi), abs=1e-6)
     line = [ln for ln in (study / "report.md").read_text().splitlines() if ln.startswith("| 8 ")][0]
     assert f"| {100 * np.mean(rates):.1f} [{100 * lo:.1f}, {100 * hi:.1f}] |" in line
+
+
+def test_where_the_runs_fail_from_the_cells(study):
+    tests = [json.loads((study / f"m8-s{s}" / "success.json").read_text()) for s in (0, 1)]
+    shares = np.array([np.asarray(t["per_point"]) / t["trials"] for t in tests])
+    mean = shares.mean(axis=0)
+    line = [ln for ln in (study / "report.md").read_text().split("## Where the runs fail")[1].splitlines()
+            if ln.startswith("| 8 |")][0]
+    cells = [c.strip() for c in line.strip("|").split("|")]
+    assert cells[1:5] == ["2", str(int((shares == 1).all(axis=0).sum())), str(int((shares == 0).all(axis=0).sum())),
+                          str(int((mean < 0.5).sum()))]
+    hardest = int(np.argmin(mean))
+    x, y = tests[0]["points"][hardest][:2]
+    assert cells[5].startswith(f"({x:.0f}, {y:.0f}): {100 * mean[hardest]:.0f} %"), cells[5]
 
 
 def test_mixed_fingerprints_refused(study, tmp_path):
