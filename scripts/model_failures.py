@@ -2,7 +2,7 @@
 """How do the two robot models differ where a controller fails? The evidence behind docs/MODEL.md's
 "Why the planar robot fails more".
 
-Two measurements, both noise-free so that only the physics differs:
+Three measurements, all noise-free so that only the physics differs:
 
 1. **Pinned.** Each best controller of a study's cells of one method, tested from the paper's 100
    start points on each robot model (one trial, motor and sensor noise off): the success rate, and
