@@ -155,4 +155,9 @@ class PatternSpace:
 
 def pairwise_mm(xy: np.ndarray) -> np.ndarray:
     """(m, m) distances between points (m, 2)."""
-    return np.hypot(*(xy[:, None, :] - xy[None, :, :]).transpose(2, 0, 1))
+    return distances_mm(xy, xy)
+
+
+def distances_mm(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(m, n) distances from points a (m, 2) to points b (n, 2)."""
+    return np.hypot(*(a[:, None, :] - b[None, :, :]).transpose(2, 0, 1))

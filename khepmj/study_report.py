@@ -15,7 +15,7 @@ import numpy as np
 from khepmj import stats
 from khepmj.errors import KhepmjError
 from khepmj.paper_results import NAMES, PAPER
-from khepmj.patterns import pairwise_mm
+from khepmj.patterns import distances_mm, pairwise_mm
 from khepmj.runs import RunDir, atomic_write
 from khepmj.study_folder import CELL, STUDY, SUCCESS, finished_cells, load_definition, read_json
 
@@ -296,16 +296,39 @@ def _where_they_fail(methods: list, cells: list) -> list:
         mean = shares.mean(axis=0)
         hardest = ", ".join(f"({points[i, 0]:.0f}, {points[i, 1]:.0f}): {100 * mean[i]:.0f} %"
                             for i in np.argsort(mean, kind="stable")[:3])
+        near = [near_patterns_gap(c) for c in cells if c["method"] == r["method"]] if r["method"] >= 3 else []
+        near = [g for g in near if g is not None]
+        gap = (f"{100 * np.mean(near):+.1f} ({sum(g < 0 for g in near)} of {len(near)})" if near else "")
         rows.append(f"| {r['method']} | {len(shares)} | {int((shares == 1).all(axis=0).sum())} | "
-                    f"{int((shares == 0).all(axis=0).sum())} | {int((mean < 0.5).sum())} | {hardest} |")
+                    f"{int((shares == 0).all(axis=0).sum())} | {int((mean < 0.5).sum())} | {hardest} | {gap} |")
     if not rows:
         return []
     return ["", "## Where the runs fail", "",
             "Per method, over its runs' tests: the start points that every run reached in every trial, those that "
             "no run reached in any, those reached in under half of all the method's trials, and the three hardest "
-            "(x, y in mm: share of the method's trials reaching the goal). points.png draws every start's share.",
+            "(x, y in mm: share of the method's trials reaching the goal). points.png draws every start's share. "
+            f"Near the last patterns (the co-evolutions, 3-10): a run's success from the test starts within "
+            f"{NEAR_PATTERN_MM:.0f} mm (the test grid's spacing) of its last generation's patterns, minus its success "
+            "from the others, in points, the mean over the runs (and in how many runs it is below 0): below 0, the "
+            "patterns sit where the run's best controller fails more.",
             "", "| method | runs | starts always reached | starts never reached | starts reached under half the "
-            "time | hardest starts |", "|---|---|---|---|---|---|"] + rows
+            "time | hardest starts | near the last patterns |", "|---|---|---|---|---|---|---|"] + rows
+
+
+NEAR_PATTERN_MM = 100.0
+
+
+def near_patterns_gap(cell: dict) -> float | None:
+    """Share of goals reached from the test starts within NEAR_PATTERN_MM of the cell's last patterns, minus
+    the share from the other starts (None without patterns, or when all or none are near)."""
+    pats = cell["patterns"][:, :2]
+    if not len(pats) or not len(cell["per_point"]) or cell["test_trials"] < 1:
+        return None
+    share = cell["per_point"] / cell["test_trials"]
+    near = distances_mm(cell["points"][:, :2], pats).min(axis=1) < NEAR_PATTERN_MM
+    if near.all() or not near.any():
+        return None
+    return float(share[near].mean() - share[~near].mean())
 
 
 def _claim_table(claims: list) -> list:

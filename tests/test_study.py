@@ -138,6 +138,17 @@ def test_where_the_runs_fail_from_the_cells(study):
     assert cells[5].startswith(f"({x:.0f}, {y:.0f}): {100 * mean[hardest]:.0f} %"), cells[5]
 
 
+def test_success_near_the_last_patterns_against_elsewhere():
+    from khepmj.study_report import near_patterns_gap
+
+    points = np.array([[50.0, 50.0, 0.0], [150.0, 50.0, 0.0], [850.0, 850.0, 0.0], [950.0, 850.0, 0.0]])
+    cell = {"points": points, "per_point": np.array([2.0, 4.0, 10.0, 8.0]), "test_trials": 10,
+            "patterns": np.array([[60.0, 40.0, 1.0]])}  # within 100 mm of the first two starts only
+    assert near_patterns_gap(cell) == pytest.approx((0.2 + 0.4) / 2 - (1.0 + 0.8) / 2)
+    assert near_patterns_gap(dict(cell, patterns=np.zeros((0, 3)))) is None
+    assert near_patterns_gap(dict(cell, patterns=np.array([[500.0, 500.0, 0.0]]))) is None, "none near"
+
+
 def test_mixed_fingerprints_refused(study, tmp_path):
     copy = tmp_path / "mixed"
     shutil.copytree(study, copy)
