@@ -296,11 +296,15 @@ def _where_they_fail(methods: list, cells: list) -> list:
         mean = shares.mean(axis=0)
         hardest = ", ".join(f"({points[i, 0]:.0f}, {points[i, 1]:.0f}): {100 * mean[i]:.0f} %"
                             for i in np.argsort(mean, kind="stable")[:3])
-        near = [near_patterns_gap(c) for c in cells if c["method"] == r["method"]] if r["method"] >= 3 else []
-        near = [g for g in near if g is not None]
-        gap = (f"{100 * np.mean(near):+.1f} ({sum(g < 0 for g in near)} of {len(near)})" if near else "")
+        gaps = []
+        for baseline in (False, True):
+            found = [near_patterns_gap(c, others_mean(cells, c) if baseline else None)
+                     for c in cells if c["method"] == r["method"]] if r["method"] >= 3 else []
+            found = [g for g in found if g is not None]
+            gaps.append(f"{100 * np.mean(found):+.1f} ({sum(g < 0 for g in found)} of {len(found)})" if found else "")
         rows.append(f"| {r['method']} | {len(shares)} | {int((shares == 1).all(axis=0).sum())} | "
-                    f"{int((shares == 0).all(axis=0).sum())} | {int((mean < 0.5).sum())} | {hardest} | {gap} |")
+                    f"{int((shares == 0).all(axis=0).sum())} | {int((mean < 0.5).sum())} | {hardest} | {gaps[0]} | "
+                    f"{gaps[1]} |")
     if not rows:
         return []
     return ["", "## Where the runs fail", "",
@@ -310,21 +314,33 @@ def _where_they_fail(methods: list, cells: list) -> list:
             f"Near the last patterns (the co-evolutions, 3-10): a run's success from the test starts within "
             f"{NEAR_PATTERN_MM:.0f} mm (the test grid's spacing) of its last generation's patterns, minus its success "
             "from the others, in points, the mean over the runs (and in how many runs it is below 0): below 0, the "
-            "patterns sit where the run's best controller fails more.",
+            "patterns sit where the run's best controller fails more. Some starts are hard for every controller "
+            "(far from the lamp, behind a wall), so the last column takes each start's difficulty out first: a "
+            "run's success from each start less the mean success from it of all the study's other runs; below 0 "
+            "there, the patterns sit where this run is weak, beyond what the start's difficulty explains.",
             "", "| method | runs | starts always reached | starts never reached | starts reached under half the "
-            "time | hardest starts | near the last patterns |", "|---|---|---|---|---|---|---|"] + rows
+            "time | hardest starts | near the last patterns | the same, less each start's difficulty |",
+            "|---|---|---|---|---|---|---|---|"] + rows
 
 
 NEAR_PATTERN_MM = 100.0
 
 
-def near_patterns_gap(cell: dict) -> float | None:
+def others_mean(cells: list, cell: dict) -> np.ndarray | None:
+    """Each test start's share of goals reached over all the study's other runs on the same starts."""
+    others = [c["per_point"] / c["test_trials"] for c in cells if c is not cell and c["test_trials"] > 0
+              and np.array_equal(c["points"], cell["points"])]
+    return np.mean(others, axis=0) if others else None
+
+
+def near_patterns_gap(cell: dict, baseline: np.ndarray | None = None) -> float | None:
     """Share of goals reached from the test starts within NEAR_PATTERN_MM of the cell's last patterns, minus
-    the share from the other starts (None without patterns, or when all or none are near)."""
+    the share from the other starts, each start's share less its baseline first if one is given (None without
+    patterns, or when all or none are near)."""
     pats = cell["patterns"][:, :2]
     if not len(pats) or not len(cell["per_point"]) or cell["test_trials"] < 1:
         return None
-    share = cell["per_point"] / cell["test_trials"]
+    share = cell["per_point"] / cell["test_trials"] - (0.0 if baseline is None else baseline)
     near = distances_mm(cell["points"][:, :2], pats).min(axis=1) < NEAR_PATTERN_MM
     if near.all() or not near.any():
         return None

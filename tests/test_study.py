@@ -139,7 +139,7 @@ def test_where_the_runs_fail_from_the_cells(study):
 
 
 def test_success_near_the_last_patterns_against_elsewhere():
-    from khepmj.study_report import near_patterns_gap
+    from khepmj.study_report import near_patterns_gap, others_mean
 
     points = np.array([[50.0, 50.0, 0.0], [150.0, 50.0, 0.0], [850.0, 850.0, 0.0], [950.0, 850.0, 0.0]])
     cell = {"points": points, "per_point": np.array([2.0, 4.0, 10.0, 8.0]), "test_trials": 10,
@@ -147,6 +147,11 @@ def test_success_near_the_last_patterns_against_elsewhere():
     assert near_patterns_gap(cell) == pytest.approx((0.2 + 0.4) / 2 - (1.0 + 0.8) / 2)
     assert near_patterns_gap(dict(cell, patterns=np.zeros((0, 3)))) is None
     assert near_patterns_gap(dict(cell, patterns=np.array([[500.0, 500.0, 0.0]]))) is None, "none near"
+    # with each start's difficulty taken out: the other runs' mean share from each start
+    other = dict(cell, per_point=np.array([0.0, 2.0, 10.0, 10.0]))
+    baseline = others_mean([cell, other], cell)
+    assert baseline == pytest.approx([0.0, 0.2, 1.0, 1.0])
+    assert near_patterns_gap(cell, baseline) == pytest.approx((0.2 + 0.2) / 2 - (0.0 - 0.2) / 2)
 
 
 def test_mixed_fingerprints_refused(study, tmp_path):
