@@ -79,7 +79,8 @@ def backing(model: str) -> list[float]:
 
 def bouncing(model: str) -> dict:
     """Per start angle of the backing probe: share of steps touching the wall; for wheels, the share
-    of those with a wheel off the floor, and the largest pitch (degrees)."""
+    of those with a wheel off the floor, and the largest pitch (degrees); the lowest and highest angle
+    (degrees) of the rear to the wall's normal over the steps."""
     import mujoco
 
     from khepmj.motion import WHEEL_SPEED_RAD_S
@@ -91,13 +92,14 @@ def bouncing(model: str) -> dict:
     wheels = ({m.geom(ROBOT_PREFIX + n).id for n in ("wheel_left", "wheel_right")} if model == "wheeled"
               else set())
     back = world.motor_ctrl(np.array([[-1.0, -1.0]]) * WHEEL_SPEED_RAD_S)[0]  # action 1: back, no noise
-    rows = {"wall_share": [], "wheel_off_share": [], "max_pitch_deg": []}
+    rows = {"wall_share": [], "wheel_off_share": [], "max_pitch_deg": [], "heading_range_deg": []}
     for deg in BACK_ANGLES_DEG:
         mujoco.mj_resetData(m, d)
         q = world.base_qpos
         d.qpos[q:q + world.pose_nq] = world.pose_qpos(900.0, 500.0, np.pi - np.radians(deg))
         at_wall = off = 0
         pitch = 0.0
+        offsets = []  # the rear's angle to the wall's normal, degrees, after each step
         for _ in range(BACK_STEPS):
             d.ctrl[:] = back
             mujoco.mj_step(m, d)
@@ -107,12 +109,15 @@ def bouncing(model: str) -> dict:
             if chassis in touching:
                 at_wall += 1
                 off += not wheels <= floor
+            heading = world.poses(d.qpos[None])[2][0]
+            offsets.append(-float(np.degrees((heading % (2 * np.pi)) - np.pi)))
             if model == "wheeled":
                 w, x, y, z = d.qpos[q + 3:q + 7]
                 pitch = max(pitch, abs(float(np.degrees(np.arcsin(np.clip(2 * (w * y - z * x), -1, 1))))))
         rows["wall_share"].append(round(at_wall / BACK_STEPS, 2))
         rows["wheel_off_share"].append(round(off / at_wall, 2) if at_wall else 0.0)
         rows["max_pitch_deg"].append(round(pitch, 2))
+        rows["heading_range_deg"].append([round(min(offsets), 2), round(max(offsets), 2)])
     return rows
 
 
@@ -152,7 +157,8 @@ def main(argv=None):
     for m in MODELS:
         print(f"backed into a wall from {list(BACK_ANGLES_DEG)} deg, {m} settles at {back[m]} deg; touches the "
               f"wall in {bounce[m]['wall_share']} of the steps, a wheel off the floor in "
-              f"{bounce[m]['wheel_off_share']} of those, pitch up to {bounce[m]['max_pitch_deg']} deg")
+              f"{bounce[m]['wheel_off_share']} of those, pitch up to {bounce[m]['max_pitch_deg']} deg, heading "
+              f"between {bounce[m]['heading_range_deg']} deg")
     if args.json:
         args.json.write_text(json.dumps({"study": str(args.study), "method": args.method, "arena": args.arena,
                                          "noise": False, "trials": 1, "cells": rows, "median": summary,

@@ -32,3 +32,7 @@ def test_backed_into_a_wall_the_wheeled_robot_tips_and_bounces_the_planar_base_s
     assert min(wheeled["wheel_off_share"]) > 0.5 and min(wheeled["max_pitch_deg"]) > 2.0, wheeled
     assert max(wheeled["wall_share"]) < min(planar["wall_share"]) - 0.1, (wheeled, planar)
     assert planar["wheel_off_share"] == [0.0] * len(planar["wall_share"]) and max(planar["max_pitch_deg"]) == 0.0
+    # from any angle, the wheeled robot's rear swings past the wall's normal; the planar base's never crosses it
+    angles = model_failures.BACK_ANGLES_DEG
+    assert all(lo < -1.0 for a, (lo, _) in zip(angles, wheeled["heading_range_deg"]) if a > 0), wheeled
+    assert all(lo >= 0.0 for a, (lo, _) in zip(angles, planar["heading_range_deg"]) if a > 0), planar
