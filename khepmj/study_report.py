@@ -296,12 +296,11 @@ def _where_they_fail(methods: list, cells: list) -> list:
         mean = shares.mean(axis=0)
         hardest = ", ".join(f"({points[i, 0]:.0f}, {points[i, 1]:.0f}): {100 * mean[i]:.0f} %"
                             for i in np.argsort(mean, kind="stable")[:3])
-        gaps = []
-        for baseline in (False, True):
-            found = [near_patterns_gap(c, others_mean(cells, c) if baseline else None)
-                     for c in cells if c["method"] == r["method"]] if r["method"] >= 3 else []
-            found = [g for g in found if g is not None]
-            gaps.append(f"{100 * np.mean(found):+.1f} ({sum(g < 0 for g in found)} of {len(found)})" if found else "")
+        co_evolved = [c for c in cells if c["method"] == r["method"]] if r["method"] >= 3 else []
+        raw = [near_patterns_gap(c) for c in co_evolved]
+        # a run with no other run on its starts has no difficulty to take out: no relative gap
+        relative = [near_patterns_gap(c, base) for c in co_evolved if (base := others_mean(cells, c)) is not None]
+        gaps = [_mean_gap(raw), _mean_gap(relative)]
         rows.append(f"| {r['method']} | {len(shares)} | {int((shares == 1).all(axis=0).sum())} | "
                     f"{int((shares == 0).all(axis=0).sum())} | {int((mean < 0.5).sum())} | {hardest} | {gaps[0]} | "
                     f"{gaps[1]} |")
@@ -324,6 +323,12 @@ def _where_they_fail(methods: list, cells: list) -> list:
 
 
 NEAR_PATTERN_MM = 100.0
+
+
+def _mean_gap(gaps: list) -> str:
+    """Mean of the runs' gaps in points, and in how many runs it is below 0 ('' with none)."""
+    found = [g for g in gaps if g is not None]
+    return f"{100 * np.mean(found):+.1f} ({sum(g < 0 for g in found)} of {len(found)})" if found else ""
 
 
 def others_mean(cells: list, cell: dict) -> np.ndarray | None:
