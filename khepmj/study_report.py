@@ -251,7 +251,8 @@ def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: l
             "smallest true difference that this test, on this many runs spread as these are (normally, with their "
             "pooled standard deviation), finds at p < 0.05 four times in five: an effect well below it being "
             "\"not shown\" says little, and for an \"at least as good\" claim it is the largest shortfall that "
-            "could go unseen (not given for sharp drops, small counts that no normal model fits).", ""]
+            "could go unseen (not given for sharp drops, small counts that no normal model fits; \"none\": no "
+            "outcome of so few runs reaches p < 0.05, however large the difference).", ""]
     out += _claim_table(claims[:len(CLAIMS)])
     out += ["", f"A sharp drop: a generation whose population mean fitness (log.csv `mean_fitness`) falls more than "
             f"{100 * SHARP_DROP:.0f} % below the previous one's. Nearest-neighbour distance: the mean over the last "
@@ -352,6 +353,10 @@ def near_patterns_gap(cell: dict, baseline: np.ndarray | None = None) -> float |
     return float(share[near].mean() - share[~near].mean())
 
 
+def _detectable(v) -> str:
+    return "none" if v == math.inf else _f(v, 2)  # 2 runs against 2 can never reach p < 0.05
+
+
 def _claim_table(claims: list) -> list:
     out = ["| # | claim | measure | runs | effect [95 % CI] | p | detectable (80 % power) | verdict |",
            "|---|---|---|---|---|---|---|---|"]
@@ -359,7 +364,7 @@ def _claim_table(claims: list) -> list:
         effect = ("" if r["effect"] is None else
                   f"{_f(r['effect'], 2)} [{_f(r['ci_low'], 2)}, {_f(r['ci_high'], 2)}]")
         out.append(f"| {r['claim']} | {r['text']}: {r['first']} {r['sense']} {r['second']} | {MEASURES[r['measure']]} "
-                   f"| {r['runs']} | {effect} | {_f(r['p'], 4)} | {_f(r['detectable'], 2)} | {r['verdict']} |")
+                   f"| {r['runs']} | {effect} | {_f(r['p'], 4)} | {_detectable(r['detectable'])} | {r['verdict']} |")
     return out
 
 

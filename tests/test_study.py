@@ -339,5 +339,7 @@ def test_detectable_difference_has_the_power_it_claims():
         # more runs detect less; the same runs give the same figure
         assert stats.detectable_difference(np.r_[x, x], np.r_[y, y]) < d == stats.detectable_difference(x, y)
     assert stats.detectable_difference([1.0, 2.0], [0.0, 1.0]) == np.inf  # 2 vs 2: p is never below 1/6
+    from khepmj import study_report
+    assert study_report._detectable(np.inf) == "none" and study_report._detectable(20.954) == "20.95"
     assert np.isnan(stats.detectable_difference([1.0], [0.0, 1.0]))
     assert np.isnan(stats.detectable_difference([3.0] * 4, [3.0] * 4))  # no spread: no estimate
