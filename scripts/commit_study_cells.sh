@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Commit the finished cells of the project's recorded studies (docs/STUDY.md) while they run: a cell's
-# six small files once its success.json exists, each study's reports, and the RL comparison's finished
-# runs. Never checkpoint.npz, never a running cell (committing one, then checking it out again, once
-# left a log with holes).
+# six small files once its success.json exists, each study's reports, the RL comparison's finished
+# runs and docs/REPRODUCTION.md's lead tables. Never checkpoint.npz, never a running cell (committing
+# one, then checking it out again, once left a log with holes).
 #   bash scripts/commit_study_cells.sh ["commit message"]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,6 +32,11 @@ done
 # and its report, from the runs just added (scripts/rl_report.py)
 if [ -d studies/rl ] && python scripts/rl_report.py studies/rl > /dev/null; then
   git add studies/rl/{report.md,summary.csv,curve.png}
+fi
+# and the tables docs/REPRODUCTION.md leads with, from the methods.csv just written (the whole page is added:
+# keep other edits to it out of the working tree while this runs)
+if python scripts/lead_tables.py > /dev/null; then
+  git add docs/REPRODUCTION.md
 fi
 n=$(git diff --cached --name-only | grep -c "success.json" || true)
 if ! git diff --cached --quiet; then

@@ -1,0 +1,65 @@
+"""The tables docs/REPRODUCTION.md leads with, written from the studies' methods.csv, so that the page a
+reader opens first says what the committed cells say and nothing staler.
+
+A table sits between two marker lines naming its study:
+    <!-- lead table: studies/paper -->
+    ...
+    <!-- end of lead table -->
+`rewrite` replaces what is between them and leaves every other line of the page as it was.
+"""
+
+import csv
+import re
+from pathlib import Path
+
+from khepmj.errors import KhepmjError
+from khepmj.paper_results import NAMES, PAPER
+
+BEGIN = re.compile(r"^<!-- lead table: (\S+) -->$")
+END = "<!-- end of lead table -->"
+# what the paper's column says where it has no mean to give, or where the comparison is not a test
+NO_PAPER = {1: "the layout was chosen on methods 1 and 2", 2: "the layout was chosen on methods 1 and 2"}
+
+
+def table(methods_csv: Path) -> list:
+    """The lead table's lines for one study: a row per method of its methods.csv."""
+    out = ["| method | runs | mean success % [95 % CI] | best, worst % | paper: mean (best) % |",
+           "|---|---|---|---|---|"]
+    with open(methods_csv, newline="") as f:
+        for r in csv.DictReader(f):
+            m, runs = int(r["method"]), int(r["runs"])
+            mean = 100 * float(r["mean_success"])
+            spread = (f" [{100 * float(r['ci_low']):.1f}, {100 * float(r['ci_high']):.1f}]",
+                      f"{100 * float(r['best']):.1f}, {100 * float(r['worst']):.1f}") if runs > 1 else ("", "")
+            if m in PAPER:
+                paper = f"{PAPER[m][0]:.1f} ({PAPER[m][1]})" + (f": {NO_PAPER[m]}" if m in NO_PAPER else "")
+            else:
+                paper = "not in our copy" if m <= 8 else "beyond the paper"
+            out.append(f"| {m} {NAMES[m]} | {runs} | {mean:.1f}{spread[0]} | {spread[1]} | {paper} |")
+    return out
+
+
+def rewrite(page: Path, root: Path) -> bool:
+    """Rewrite every lead table of `page` from `root`/<study>/methods.csv; True if the page changed."""
+    lines = page.read_text().split("\n")
+    out, i = [], 0
+    while i < len(lines):
+        out.append(lines[i])
+        begin = BEGIN.match(lines[i])
+        i += 1
+        if not begin:
+            continue
+        end = next((j for j in range(i, len(lines)) if lines[j] == END), None)
+        if end is None:
+            raise KhepmjError(f"{page}: the lead table of {begin[1]} has no '{END}' line after it")
+        methods = root / begin[1] / "methods.csv"
+        if not methods.is_file():
+            raise KhepmjError(f"{page}: lead table of {begin[1]}: {methods} does not exist (run "
+                              f"`python scripts/study.py --report {begin[1]}` first)")
+        out += table(methods)
+        i = end
+    text = "\n".join(out)
+    if text == page.read_text():
+        return False
+    page.write_text(text)
+    return True

@@ -1,0 +1,39 @@
+#!/usr/bin/env python3
+"""Rewrite the tables docs/REPRODUCTION.md leads with from the studies' methods.csv (khepmj/lead_tables.py).
+
+    python scripts/lead_tables.py            # rewrite them; scripts/commit_study_cells.sh runs this
+    python scripts/lead_tables.py --check    # exit 1 if the page is behind the studies, changing nothing
+"""
+
+import argparse
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from khepmj.cli import run  # noqa: E402
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--page", type=Path, default=ROOT / "docs/REPRODUCTION.md")
+    p.add_argument("--check", action="store_true", help="only say whether the page is up to date")
+    args = p.parse_args(argv)
+    from khepmj.lead_tables import rewrite
+
+    if not args.check:
+        print(f"{args.page}: {'rewritten' if rewrite(args.page, ROOT) else 'up to date'}")
+        return 0
+    with tempfile.TemporaryDirectory() as tmp:
+        copy = Path(tmp) / args.page.name
+        shutil.copyfile(args.page, copy)
+        stale = rewrite(copy, ROOT)
+    print(f"{args.page}: {'behind the studies (run scripts/lead_tables.py)' if stale else 'up to date'}")
+    return 1 if stale else 0
+
+
+if __name__ == "__main__":
+    run(main)

@@ -1,0 +1,54 @@
+"""docs/REPRODUCTION.md's lead tables: written from the studies' methods.csv, the rest of the page untouched."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from khepmj.errors import KhepmjError
+from khepmj.lead_tables import END, rewrite
+
+ROOT = Path(__file__).resolve().parent.parent
+HEADER = "method,runs,mean_success,ci_low,ci_high,best,worst,mean_wall_seconds,evaluations_per_generation\n"
+
+
+def _study(root: Path, rows: str) -> None:
+    (root / "studies/s").mkdir(parents=True)
+    (root / "studies/s/methods.csv").write_text(HEADER + rows)
+
+
+def test_a_lead_table_is_rewritten_and_nothing_else(tmp_path):
+    _study(tmp_path, "2,10,0.668700,0.589398,0.761003,0.9460,0.4830,47.84,100\n"
+                     "5,1,0.815000,0.815000,0.815000,0.8150,0.8150,4252.25,6000\n"
+                     "9,3,0.5,0.4,0.6,0.7,0.3,1.0,960\n")
+    page = tmp_path / "page.md"
+    page.write_text(f"before\n<!-- lead table: studies/s -->\n| stale |\n{END}\nafter\n")
+    assert rewrite(page, tmp_path)
+    assert page.read_text().split("\n") == [
+        "before", "<!-- lead table: studies/s -->",
+        "| method | runs | mean success % [95 % CI] | best, worst % | paper: mean (best) % |", "|---|---|---|---|---|",
+        "| 2 GA, random start | 10 | 66.9 [58.9, 76.1] | 94.6, 48.3 "
+        "| 64.9 (79): the layout was chosen on methods 1 and 2 |",
+        "| 5 4 + inter-generation fitness | 1 | 81.5 |  | 68.5 (87) |",  # one run: no interval, no spread
+        "| 9 8, competitive sharing + hall of fame | 3 | 50.0 [40.0, 60.0] | 70.0, 30.0 | beyond the paper |",
+        END, "after", ""]
+    assert not rewrite(page, tmp_path)  # up to date: unchanged
+
+
+def test_a_broken_marker_or_a_missing_study_is_one_clear_error(tmp_path):
+    _study(tmp_path, "")
+    page = tmp_path / "page.md"
+    page.write_text("<!-- lead table: studies/s -->\n| no end marker |\n")
+    with pytest.raises(KhepmjError, match="has no '<!-- end of lead table -->'"):
+        rewrite(page, tmp_path)
+    page.write_text(f"<!-- lead table: studies/none -->\n{END}\n")
+    with pytest.raises(KhepmjError, match="studies/none/methods.csv does not exist"):
+        rewrite(page, tmp_path)
+    assert page.read_text() == f"<!-- lead table: studies/none -->\n{END}\n"  # nothing written
+
+
+def test_the_committed_reproduction_page_says_what_the_studies_say():
+    done = subprocess.run([sys.executable, str(ROOT / "scripts/lead_tables.py"), "--check"],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
