@@ -17,8 +17,8 @@ from khepmj.paper_results import NAMES, PAPER
 
 BEGIN = re.compile(r"^<!-- lead table: (\S+) -->$")
 END = "<!-- end of lead table -->"
-# what the paper's column says where it has no mean to give, or where the comparison is not a test
-NO_PAPER = {1: "the layout was chosen on methods 1 and 2", 2: "the layout was chosen on methods 1 and 2"}
+# where the paper's number is no test of ours: the default layout was chosen for these two to land near it
+NOT_A_TEST = {1: "the layout was chosen on methods 1 and 2", 2: "the layout was chosen on methods 1 and 2"}
 
 
 def table(methods_csv: Path) -> list:
@@ -32,7 +32,7 @@ def table(methods_csv: Path) -> list:
             spread = (f" [{100 * float(r['ci_low']):.1f}, {100 * float(r['ci_high']):.1f}]",
                       f"{100 * float(r['best']):.1f}, {100 * float(r['worst']):.1f}") if runs > 1 else ("", "")
             if m in PAPER:
-                paper = f"{PAPER[m][0]:.1f} ({PAPER[m][1]})" + (f": {NO_PAPER[m]}" if m in NO_PAPER else "")
+                paper = f"{PAPER[m][0]:.1f} ({PAPER[m][1]})" + (f": {NOT_A_TEST[m]}" if m in NOT_A_TEST else "")
             else:
                 paper = "not in our copy" if m <= 8 else "beyond the paper"
             out.append(f"| {m} {NAMES[m]} | {runs} | {mean:.1f}{spread[0]} | {spread[1]} | {paper} |")
