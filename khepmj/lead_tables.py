@@ -5,7 +5,7 @@ A table sits between two marker lines naming its study:
     <!-- lead table: studies/paper -->
     ...
     <!-- end of lead table -->
-`rewrite` replaces what is between them and leaves every other line of the page as it was.
+`updated` replaces what is between them and leaves every other line of the page as it was.
 """
 
 import csv
@@ -39,8 +39,8 @@ def table(methods_csv: Path) -> list:
     return out
 
 
-def rewrite(page: Path, root: Path) -> bool:
-    """Rewrite every lead table of `page` from `root`/<study>/methods.csv; True if the page changed."""
+def updated(page: Path, root: Path) -> str:
+    """The text of `page` with every lead table written from `root`/<study>/methods.csv."""
     lines = page.read_text().split("\n")
     out, i = [], 0
     while i < len(lines):
@@ -58,7 +58,12 @@ def rewrite(page: Path, root: Path) -> bool:
                               f"`python scripts/study.py --report {begin[1]}` first)")
         out += table(methods)
         i = end
-    text = "\n".join(out)
+    return "\n".join(out)
+
+
+def rewrite(page: Path, root: Path) -> bool:
+    """Write `updated` over `page`; True if the page changed."""
+    text = updated(page, root)
     if text == page.read_text():
         return False
     page.write_text(text)

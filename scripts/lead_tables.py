@@ -6,9 +6,7 @@
 """
 
 import argparse
-import shutil
 import sys
-import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -22,15 +20,12 @@ def main(argv=None):
     p.add_argument("--page", type=Path, default=ROOT / "docs/REPRODUCTION.md")
     p.add_argument("--check", action="store_true", help="only say whether the page is up to date")
     args = p.parse_args(argv)
-    from khepmj.lead_tables import rewrite
+    from khepmj.lead_tables import rewrite, updated
 
     if not args.check:
         print(f"{args.page}: {'rewritten' if rewrite(args.page, ROOT) else 'up to date'}")
         return 0
-    with tempfile.TemporaryDirectory() as tmp:
-        copy = Path(tmp) / args.page.name
-        shutil.copyfile(args.page, copy)
-        stale = rewrite(copy, ROOT)
+    stale = updated(args.page, ROOT) != args.page.read_text()
     print(f"{args.page}: {'behind the studies (run scripts/lead_tables.py)' if stale else 'up to date'}")
     return 1 if stale else 0
 
