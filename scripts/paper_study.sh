@@ -22,11 +22,12 @@ study --methods 8 --seeds 0-4 --arena paper --set world.model=planar --out studi
 POLICIES=mlp17 bash scripts/rl_study.sh > studies/rl/mlp17.log 2>&1 &
 POLICIES=64x64 REPLAYS=0 bash scripts/rl_study.sh > studies/rl/64x64.log 2>&1 || true
 wait $! || echo "step 3 stopped (it needs the [rl] extra, README); the studies go on"
-# 4. the methods of 6,000 evaluations a generation, 5 runs (about 25 h): a table of all ten
-study --methods 3,4,5,10 --seeds 0-4 --out studies/paper
+# 4. the paper's methods of 6,000 evaluations a generation, 5 runs (about 20 h): the paper's table whole.
+#    Method 10 (beyond the paper) waits for step 6, so that issue 12's experiment is finished first.
+study --methods 3,4,5 --seeds 0-4 --out studies/paper
 # 5. the cheap methods on arena/open.xml: how the verdicts move with the layout (about 5 h)
 study --methods 1,2,6,7,8,9 --seeds 0-9 --arena open --out studies/open
-# 6. method 10 to the 10 runs issue 13 asks for (about 5 h)
+# 6. method 10 to the 10 runs issue 13 asks for (about 8 h)
 study --methods 10 --seeds 0-9 --out studies/paper
 # 7. method 10 on arena/open.xml beside the others there (issue 13; about 12 h)
 study --methods 10 --seeds 0-9 --arena open --out studies/open
