@@ -3,6 +3,7 @@ in both loops of the evaluator alike."""
 
 import numpy as np
 import pytest
+from outcomes import assert_same_outcomes
 
 from khepmj.controller import GENOME_LENGTH
 from khepmj.errors import KhepmjError
@@ -77,11 +78,7 @@ def test_both_loops_agree_with_per_job_lamps(arena, model, rng, monkeypatch):
     numpy_loop = BatchSimulator(world, native=False, **kw)
     b = numpy_loop.evaluate(genomes, jobs, trajectory=True)
     numpy_loop.close()
-    np.testing.assert_array_equal(a.steps, b.steps)
-    np.testing.assert_array_equal(a.final_distance_mm, b.final_distance_mm)
-    np.testing.assert_array_equal(a.reached, b.reached)
-    for ta, tb in zip(a.trajectories, b.trajectories):
-        np.testing.assert_array_equal(ta, tb)
+    assert_same_outcomes(a, b)
     assert 0 < a.reached.sum() < len(jobs)
     # a job's own lamp counts: the same jobs with the arena's lamp end elsewhere
     plain = BatchSimulator(world, native=True, **kw).evaluate(

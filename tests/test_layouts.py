@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli import one_line_error
 
 from khepmj.controller import GENOME_LENGTH
 from khepmj.layouts import LayoutSimulator
@@ -34,13 +35,6 @@ def _log(path):
 
 def _run(cmd, **kw):
     return subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, **kw)
-
-
-def _one_line_error(r):
-    assert r.returncode == 2, (r.returncode, r.stderr)
-    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
-    assert len(lines) == 1 and lines[0].startswith("error: ") and "Traceback" not in r.stderr, r.stderr
-    return lines[0]
 
 
 @pytest.fixture(scope="module")
@@ -156,7 +150,7 @@ def test_lamp_positions_are_fixed_by_the_arena():
     (["--arena", "paper", "--arena", "no-such-arena"], "no-such-arena"),
 ])
 def test_evaluate_bad_input_is_one_line(two_arenas, args, words):
-    assert words in _one_line_error(_run(EVALUATE + [str(two_arenas), "--trials", "1"] + args))
+    assert words in one_line_error(_run(EVALUATE + [str(two_arenas), "--trials", "1"] + args))
 
 
 def test_an_arena_list_with_one_that_fails_is_one_line(tmp_path):
@@ -164,11 +158,11 @@ def test_an_arena_list_with_one_that_fails_is_one_line(tmp_path):
     text = (ROOT / "arena" / "paper.xml").read_text()
     bad.write_text(text.replace('<site name="lamp" type="sphere" pos="0.83 0.78 0.03"',
                                 '<site name="lamp" type="sphere" pos="0.8 0.55 0.03"'))  # inside room_south
-    line = _one_line_error(_run(COEVOLVE + TWO + ["--arena", str(bad), "--generations", "1",
+    line = one_line_error(_run(COEVOLVE + TWO + ["--arena", str(bad), "--generations", "1",
                                                   "--out", str(tmp_path / "r")]))
     assert "arena 3 of 3" in line and "lamp-in-wall.xml" in line and "room_south" in line
     assert not (tmp_path / "r").exists(), "nothing written"
-    line = _one_line_error(_run(COEVOLVE + TWO + ["--arena", "nowhere", "--out", str(tmp_path / "s")]))
+    line = one_line_error(_run(COEVOLVE + TWO + ["--arena", "nowhere", "--out", str(tmp_path / "s")]))
     assert "nowhere" in line
 
 

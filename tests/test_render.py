@@ -8,6 +8,7 @@ from pathlib import Path
 import imageio.v3 as iio
 import numpy as np
 import pytest
+from cli import one_line_error
 
 from khepmj import render
 from khepmj.controller import GENOME_LENGTH, N_HIDDEN, N_INPUTS
@@ -105,12 +106,9 @@ def run_script(*args, env=None):
 
 
 def assert_one_line_error(done, *words):
-    assert done.returncode == 2, done.stderr
-    lines = done.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: "), done.stderr
-    assert "Traceback" not in done.stderr
+    line = one_line_error(done)
     for word in words:
-        assert word in lines[0]
+        assert word in line
 
 
 def test_script_renders_a_run_folder(forward, tmp_path):

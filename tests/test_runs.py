@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli import one_line_error
 
 ROOT = Path(__file__).resolve().parent.parent
 COEVOLVE = [sys.executable, str(ROOT / "scripts" / "coevolve.py")]
@@ -70,33 +71,25 @@ def test_killed_and_resumed_run_matches(reference, tmp_path):
     assert _log(out) == _log(reference)
 
 
-def _one_line_error(r):
-    assert r.returncode == 2, (r.returncode, r.stderr)
-    assert "Traceback" not in r.stderr
-    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
-    assert len(lines) == 1 and lines[0].startswith("error: "), r.stderr
-    return lines[0]
-
-
 def test_bad_inputs(reference, tmp_path):
-    assert "unknown method 11" in _one_line_error(_run(["--method", "11"]))
-    assert "did you mean 'robots.population'" in _one_line_error(_run(["--set", "robots.populaton=5"]))
-    assert "out of range" in _one_line_error(_run(["--set", "robots.population=0"]))
-    assert "out of range" in _one_line_error(_run(["--set", "robots.crossover_rate=1.5"]))
-    assert "must be an integer" in _one_line_error(_run(["--set", "generations=many"]))
+    assert "unknown method 11" in one_line_error(_run(["--method", "11"]))
+    assert "did you mean 'robots.population'" in one_line_error(_run(["--set", "robots.populaton=5"]))
+    assert "out of range" in one_line_error(_run(["--set", "robots.population=0"]))
+    assert "out of range" in one_line_error(_run(["--set", "robots.crossover_rate=1.5"]))
+    assert "must be an integer" in one_line_error(_run(["--set", "generations=many"]))
     bad = tmp_path / "bad.yaml"
     bad.write_text("robots: [1,\n")
-    assert "malformed YAML" in _one_line_error(_run(["--config", str(bad)]))
+    assert "malformed YAML" in one_line_error(_run(["--config", str(bad)]))
     no_lamp = tmp_path / "nolamp.xml"
     no_lamp.write_text((ROOT / "arena" / "empty.xml").read_text().replace('name="lamp"', 'name="sun"'))
-    assert "no site named 'lamp'" in _one_line_error(_run(["--arena", str(no_lamp), "--out", str(tmp_path / "x")]))
-    assert "overlaps" in _one_line_error(_run(["--method", "1", "--arena", "corner",
+    assert "no site named 'lamp'" in one_line_error(_run(["--arena", str(no_lamp), "--out", str(tmp_path / "x")]))
+    assert "overlaps" in one_line_error(_run(["--method", "1", "--arena", "corner",
                                                "--set", "coevolution.fixed_start=[700,250,0]",
                                                "--set", "robots.population=4", "--out", str(tmp_path / "y")]))
     before = (reference / "log.csv").read_text()
-    assert "already exists" in _one_line_error(_run(TINY + ["--out", str(reference)]))
-    assert "config differs" in _one_line_error(_run(["--resume", str(reference), "--seed", "4"]))
-    assert "not a run folder" in _one_line_error(_run(["--resume", str(tmp_path)]))
+    assert "already exists" in one_line_error(_run(TINY + ["--out", str(reference)]))
+    assert "config differs" in one_line_error(_run(["--resume", str(reference), "--seed", "4"]))
+    assert "not a run folder" in one_line_error(_run(["--resume", str(tmp_path)]))
     assert (reference / "log.csv").read_text() == before, "nothing overwritten"
 
 
@@ -158,5 +151,5 @@ def test_a_log_with_a_hole_is_not_resumed(reference, tmp_path):
     (out / "log.csv").write_text(lines[0] + "".join(lines[3:]))
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     r = _run(["--resume", str(out), "--generations", "6", "--no-progress"])
-    assert "log.csv: holds 3 of the 5 generations" in _one_line_error(r)
+    assert "log.csv: holds 3 of the 5 generations" in one_line_error(r)
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before

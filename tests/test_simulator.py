@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from outcomes import assert_same_outcomes
 
 from khepmj.controller import GENOME_LENGTH
 from khepmj.errors import KhepmjError
@@ -114,11 +115,7 @@ def test_native_loop_is_the_numpy_loop(arena, noise, model, rng, monkeypatch):
     a = c_loop.evaluate(genomes, jobs, trajectory=True)
     b = numpy_loop.evaluate(genomes, jobs, trajectory=True)
     numpy_loop.close()
-    np.testing.assert_array_equal(a.steps, b.steps)
-    np.testing.assert_array_equal(a.final_distance_mm, b.final_distance_mm)
-    np.testing.assert_array_equal(a.reached, b.reached)
-    for ta, tb in zip(a.trajectories, b.trajectories):
-        np.testing.assert_array_equal(ta, tb)
+    assert_same_outcomes(a, b)
     assert 0 < a.reached.sum() < len(jobs), "the batch mixes robots that reach the lamp and robots that do not"
 
 

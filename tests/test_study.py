@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli import one_line_error
 
 from khepmj import stats
 from khepmj.fingerprint import fingerprint
@@ -37,14 +38,6 @@ def _run(args, cwd=ROOT):
 def _summary(path, drop=("wall_seconds",)):
     with open(path / "summary.csv") as f:
         return [{k: v for k, v in r.items() if k not in drop} for r in csv.DictReader(f)]
-
-
-def _one_line_error(r):
-    assert r.returncode == 2, (r.returncode, r.stderr)
-    assert "Traceback" not in r.stderr
-    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
-    assert len(lines) == 1 and lines[0].startswith("error: "), r.stderr
-    return lines[0]
 
 
 def _files(path):
@@ -162,30 +155,30 @@ def test_mixed_fingerprints_refused(study, tmp_path):
     data["fingerprint"] = "0123456789abcdef"
     cell.write_text(json.dumps(data))
     report = (copy / "report.md").read_bytes()
-    line = _one_line_error(_run(["--report", str(copy)]))
+    line = one_line_error(_run(["--report", str(copy)]))
     assert "m8-s0" in line and "0123456789abcdef" in line and "m2-s0" in line
     assert (copy / "report.md").read_bytes() == report
     # and the runner will not add cells to it
-    assert "m8-s0" in _one_line_error(_run(TINY + ["--out", str(copy)]))
+    assert "m8-s0" in one_line_error(_run(TINY + ["--out", str(copy)]))
 
 
 def test_bad_inputs(study, tmp_path):
-    assert "--methods 1-11" in _one_line_error(_run(["--methods", "1-11", "--out", str(tmp_path / "a")]))
-    assert "--seeds 0-x" in _one_line_error(_run(["--seeds", "0-x", "--out", str(tmp_path / "b")]))
-    assert "per cell" in _one_line_error(_run(TINY + ["--set", "seed=3", "--out", str(tmp_path / "c")]))
+    assert "--methods 1-11" in one_line_error(_run(["--methods", "1-11", "--out", str(tmp_path / "a")]))
+    assert "--seeds 0-x" in one_line_error(_run(["--seeds", "0-x", "--out", str(tmp_path / "b")]))
+    assert "per cell" in one_line_error(_run(TINY + ["--set", "seed=3", "--out", str(tmp_path / "c")]))
     before = _files(study)
-    line = _one_line_error(_run(TINY + ["--set", "robots.population=9", "--out", str(study)]))
+    line = one_line_error(_run(TINY + ["--set", "robots.population=9", "--out", str(study)]))
     assert "robots.population" in line and "grows only" in line
-    assert "arena" in _one_line_error(_run(_with("--arena", "paper") + ["--out", str(study)]))
+    assert "arena" in one_line_error(_run(_with("--arena", "paper") + ["--out", str(study)]))
     no_lamp = tmp_path / "nolamp.xml"
     no_lamp.write_text((ROOT / "arena" / "empty.xml").read_text().replace('name="lamp"', 'name="sun"'))
-    line = _one_line_error(_run(_with("--arena", str(no_lamp)) + ["--out", str(tmp_path / "d")]))
+    line = one_line_error(_run(_with("--arena", str(no_lamp)) + ["--out", str(tmp_path / "d")]))
     assert "no site named 'lamp'" in line
     other = tmp_path / "runs"
     other.mkdir()
     (other / "notes.txt").write_text("mine")
-    assert "not a study" in _one_line_error(_run(TINY + ["--out", str(other)]))
-    assert "not a study" in _one_line_error(_run(["--report", str(other)]))
+    assert "not a study" in one_line_error(_run(TINY + ["--out", str(other)]))
+    assert "not a study" in one_line_error(_run(["--report", str(other)]))
     assert _files(study) == before, "nothing overwritten"
     assert (other / "notes.txt").read_text() == "mine" and len(list(other.iterdir())) == 1
     assert not any((tmp_path / n).exists() for n in "abcd")
@@ -284,7 +277,7 @@ def test_a_cell_older_than_a_config_key_resumes(study, tmp_path):
     (cell / "success.json").unlink()
     data["evaluation"]["max_steps"] = 160
     (cell / "config.yaml").write_text(yaml.safe_dump(data))
-    assert "max_steps" in _one_line_error(_run(TINY + ["--out", str(old)]))
+    assert "max_steps" in one_line_error(_run(TINY + ["--out", str(old)]))
 
 
 def _cells(rates: dict) -> list:
