@@ -159,7 +159,7 @@ def test_an_arena_list_with_one_that_fails_is_one_line(tmp_path):
     bad.write_text(text.replace('<site name="lamp" type="sphere" pos="0.83 0.78 0.03"',
                                 '<site name="lamp" type="sphere" pos="0.8 0.55 0.03"'))  # inside room_south
     line = one_line_error(_run(COEVOLVE + TWO + ["--arena", str(bad), "--generations", "1",
-                                                  "--out", str(tmp_path / "r")]))
+                                                 "--out", str(tmp_path / "r")]))
     assert "arena 3 of 3" in line and "lamp-in-wall.xml" in line and "room_south" in line
     assert not (tmp_path / "r").exists(), "nothing written"
     line = one_line_error(_run(COEVOLVE + TWO + ["--arena", "nowhere", "--out", str(tmp_path / "s")]))

@@ -84,8 +84,8 @@ def test_bad_inputs(reference, tmp_path):
     no_lamp.write_text((ROOT / "arena" / "empty.xml").read_text().replace('name="lamp"', 'name="sun"'))
     assert "no site named 'lamp'" in one_line_error(_run(["--arena", str(no_lamp), "--out", str(tmp_path / "x")]))
     assert "overlaps" in one_line_error(_run(["--method", "1", "--arena", "corner",
-                                               "--set", "coevolution.fixed_start=[700,250,0]",
-                                               "--set", "robots.population=4", "--out", str(tmp_path / "y")]))
+                                              "--set", "coevolution.fixed_start=[700,250,0]",
+                                              "--set", "robots.population=4", "--out", str(tmp_path / "y")]))
     before = (reference / "log.csv").read_text()
     assert "already exists" in one_line_error(_run(TINY + ["--out", str(reference)]))
     assert "config differs" in one_line_error(_run(["--resume", str(reference), "--seed", "4"]))
