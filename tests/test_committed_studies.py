@@ -1,11 +1,17 @@
-"""The studies committed under studies/ are what their cells say: each report regenerates byte for byte."""
+"""The studies committed under studies/ are what their cells say: each report regenerates byte for byte, and
+this checkout (its code and its MuJoCo) simulates them as their cells record, so they can be resumed and grown."""
+
+import json
 
 import shutil
 from pathlib import Path
 
 import pytest
 
+from khepmj import config
+from khepmj.fingerprint import fingerprint
 from khepmj.study_report import write_report
+from khepmj.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
 STUDIES = sorted(p.parent for p in (ROOT / "studies").glob("**/study.yaml"))
@@ -30,3 +36,16 @@ def test_the_committed_rl_report_regenerates_from_its_runs(tmp_path):
     write_report(copy)
     for name in ("report.md", "summary.csv"):
         assert (copy / name).read_bytes() == (ROOT / "studies/rl" / name).read_bytes(), f"studies/rl/{name}"
+
+
+@pytest.mark.parametrize("study", STUDIES, ids=[str(p.relative_to(ROOT)) for p in STUDIES])
+def test_this_checkout_simulates_a_committed_study_as_its_cells_record(study):
+    """A change of code or of MuJoCo that moves the physics must be deliberate: the study then needs running again
+    (pyproject.toml pins mujoco for this: 4.1.0 gives another fingerprint, docs/REPRODUCTION.md)."""
+    cell = next(p.parent for p in sorted(study.glob("*/cell.json")))
+    recorded = json.loads((cell / "cell.json").read_text())
+    cfg, _ = config.load(config_file=cell / "config.yaml")
+    e = cfg.evaluation
+    world = World(cfg.arena, model=cfg.world.model)
+    assert fingerprint(world, e.max_steps, e.goal_radius_mm, e.noise, e.occlusion) == recorded["fingerprint"], (
+        f"{cell.relative_to(ROOT)} was simulated with mujoco {recorded['mujoco']}")
