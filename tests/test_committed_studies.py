@@ -2,7 +2,6 @@
 this checkout (its code and its MuJoCo) simulates them as their cells record, so they can be resumed and grown."""
 
 import json
-
 import shutil
 from pathlib import Path
 
