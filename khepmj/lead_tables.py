@@ -18,11 +18,21 @@ from khepmj.paper_results import NAMES, PAPER
 BEGIN = re.compile(r"^<!-- lead table: (\S+) -->$")
 END = "<!-- end of lead table -->"
 # where the paper's number is no test of ours: the default layout was chosen for these two to land near it
+# (on any other layout, e.g. arena/open.xml, they are as much a test as the rest)
 NOT_A_TEST = {1: "the layout was chosen on methods 1 and 2", 2: "the layout was chosen on methods 1 and 2"}
 
 
-def table(methods_csv: Path) -> list:
-    """The lead table's lines for one study: a row per method of its methods.csv."""
+def on_calibrated_layout(study: Path) -> bool:
+    """Whether the study (its study.yaml) ran on the default layout, the one calibrated on Table 1."""
+    from khepmj.study_folder import load_definition
+    from khepmj.world import DEFAULT_ARENA, resolve_arena
+
+    return resolve_arena(load_definition(study).arena).resolve() == DEFAULT_ARENA.resolve()
+
+
+def table(methods_csv: Path, calibrated: bool = True) -> list:
+    """The lead table's lines for one study: a row per method of its methods.csv (`calibrated`: on the
+    layout chosen on methods 1 and 2, whose paper numbers it then marks as no test)."""
     out = ["| method | runs | mean success % [95 % CI] | best, worst % | paper: mean (best) % |",
            "|---|---|---|---|---|"]
     with open(methods_csv, newline="") as f:
@@ -32,7 +42,8 @@ def table(methods_csv: Path) -> list:
             spread = (f" [{100 * float(r['ci_low']):.1f}, {100 * float(r['ci_high']):.1f}]",
                       f"{100 * float(r['best']):.1f}, {100 * float(r['worst']):.1f}") if runs > 1 else ("", "")
             if m in PAPER:
-                paper = f"{PAPER[m][0]:.1f} ({PAPER[m][1]})" + (f": {NOT_A_TEST[m]}" if m in NOT_A_TEST else "")
+                note = f": {NOT_A_TEST[m]}" if calibrated and m in NOT_A_TEST else ""
+                paper = f"{PAPER[m][0]:.1f} ({PAPER[m][1]}){note}"
             else:
                 paper = "not in our copy" if m <= 8 else "beyond the paper"
             out.append(f"| {m} {NAMES[m]} | {runs} | {mean:.1f}{spread[0]} | {spread[1]} | {paper} |")
@@ -56,7 +67,7 @@ def updated(page: Path, root: Path) -> str:
         if not methods.is_file():
             raise KhepmjError(f"{page}: lead table of {begin[1]}: {methods} does not exist (run "
                               f"`python scripts/study.py --report {begin[1]}` first)")
-        out += table(methods)
+        out += table(methods, on_calibrated_layout(root / begin[1]))
         i = end
     return "\n".join(out)
 

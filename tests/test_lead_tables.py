@@ -13,9 +13,10 @@ ROOT = Path(__file__).resolve().parent.parent
 HEADER = "method,runs,mean_success,ci_low,ci_high,best,worst,mean_wall_seconds,evaluations_per_generation\n"
 
 
-def _study(root: Path, rows: str) -> None:
-    (root / "studies/s").mkdir(parents=True)
-    (root / "studies/s/methods.csv").write_text(HEADER + rows)
+def _study(root: Path, rows: str, name: str = "s", arena: str = "arena/paper.xml") -> None:
+    (root / "studies" / name).mkdir(parents=True)
+    (root / "studies" / name / "methods.csv").write_text(HEADER + rows)
+    (root / "studies" / name / "study.yaml").write_text(f"methods: [1, 2]\nseeds: [0]\narena: {arena}\n")
 
 
 def test_a_lead_table_is_rewritten_and_nothing_else(tmp_path):
@@ -34,6 +35,19 @@ def test_a_lead_table_is_rewritten_and_nothing_else(tmp_path):
         "| 9 8, competitive sharing + hall of fame | 3 | 50.0 [40.0, 60.0] | 70.0, 30.0 | beyond the paper |",
         END, "after", ""]
     assert not rewrite(page, tmp_path)  # up to date: unchanged
+
+
+def test_only_the_calibrated_layout_marks_methods_1_and_2_as_no_test(tmp_path):
+    """arena/paper.xml was chosen for methods 1 and 2 to land near Table 1; on another layout they are a test."""
+    row = "2,10,0.668700,0.589398,0.761003,0.9460,0.4830,47.84,100\n"
+    _study(tmp_path, row, "paper", "paper")  # the default layout, named as a run would name it
+    _study(tmp_path, row, "open", "arena/open.xml")
+    page = tmp_path / "page.md"
+    page.write_text(f"<!-- lead table: studies/paper -->\n{END}\n<!-- lead table: studies/open -->\n{END}\n")
+    rewrite(page, tmp_path)
+    rows = [line for line in page.read_text().split("\n") if line.startswith("| 2 ")]
+    assert rows[0].endswith("| 64.9 (79): the layout was chosen on methods 1 and 2 |")
+    assert rows[1].endswith("| 64.9 (79) |")
 
 
 def test_a_broken_marker_or_a_missing_study_is_one_clear_error(tmp_path):
