@@ -14,20 +14,13 @@ from pathlib import Path
 
 from khepmj.errors import KhepmjError
 from khepmj.paper_results import NAMES, PAPER
+from khepmj.study_folder import load_definition, on_calibrated_layout
 
 BEGIN = re.compile(r"^<!-- lead table: (\S+) -->$")
 END = "<!-- end of lead table -->"
 # where the paper's number is no test of ours: the default layout was chosen for these two to land near it
 # (on any other layout, e.g. arena/open.xml, they are as much a test as the rest)
 NOT_A_TEST = {1: "the layout was chosen on methods 1 and 2", 2: "the layout was chosen on methods 1 and 2"}
-
-
-def on_calibrated_layout(study: Path) -> bool:
-    """Whether the study (its study.yaml) ran on the default layout, the one calibrated on Table 1."""
-    from khepmj.study_folder import load_definition
-    from khepmj.world import DEFAULT_ARENA, resolve_arena
-
-    return resolve_arena(load_definition(study).arena).resolve() == DEFAULT_ARENA.resolve()
 
 
 def table(methods_csv: Path, calibrated: bool = True) -> list:
@@ -67,7 +60,7 @@ def updated(page: Path, root: Path) -> str:
         if not methods.is_file():
             raise KhepmjError(f"{page}: lead table of {begin[1]}: {methods} does not exist (run "
                               f"`python scripts/study.py --report {begin[1]}` first)")
-        out += table(methods, on_calibrated_layout(root / begin[1]))
+        out += table(methods, on_calibrated_layout(load_definition(root / begin[1])))
         i = end
     return "\n".join(out)
 

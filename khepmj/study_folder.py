@@ -114,6 +114,14 @@ def load_definition(root: Path) -> Definition:
                       int(data.get("test_trials", TEST_TRIALS)), int(data.get("test_seed", TEST_SEED)))
 
 
+def on_calibrated_layout(d: Definition) -> bool:
+    """Whether the study runs on the default layout, the one chosen for methods 1 and 2 to land near the
+    paper's Table 1 (docs/REPRODUCTION.md): there their comparison with the paper is no test of it."""
+    from khepmj.world import DEFAULT_ARENA, resolve_arena
+
+    return resolve_arena(d.arena).resolve() == DEFAULT_ARENA.resolve()
+
+
 def write_definition(root: Path, d: Definition) -> None:
     text = ("# a khepmj study (docs/STUDY.md): `python scripts/study.py --out <this folder>` resumes it,\n"
             "# --methods/--seeds grow it, --report <this folder> rewrites its report\n")

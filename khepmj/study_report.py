@@ -17,7 +17,7 @@ from khepmj.errors import KhepmjError
 from khepmj.paper_results import NAMES, PAPER
 from khepmj.patterns import distances_mm, pairwise_mm
 from khepmj.runs import RunDir, atomic_write
-from khepmj.study_folder import CELL, STUDY, SUCCESS, finished_cells, load_definition, read_json
+from khepmj.study_folder import CELL, STUDY, SUCCESS, finished_cells, load_definition, on_calibrated_layout, read_json
 
 SHARP_DROP = 0.2  # a generation whose population mean fitness falls more than 20 % below the previous one
 SUMMARY_COLUMNS = ("method", "seed", "success_rate", "generations", "evaluations", "wall_seconds", "sharp_drops",
@@ -238,9 +238,12 @@ def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: l
                    f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] | {100 * r['best']:.1f} | "
                    f"{100 * r['worst']:.1f} | {_wall(r['mean_wall_seconds'])} | {r['evaluations_per_generation']:,} | "
                    + theirs)
+    ones_and_twos = ("Methods 1 and 2 are not a test of the paper: the default layout was chosen for their means to "
+                     "land near its Table 1 (docs/REPRODUCTION.md)." if on_calibrated_layout(d) else
+                     "Methods 1 and 2 are a test of the paper here: only the default layout (arena/paper.xml) was "
+                     "chosen for their means to land near its Table 1 (docs/REPRODUCTION.md), and this is another.")
     out += ["", "The paper's Table 3 (methods 6-8) is not in our copy of the paper: no numbers to compare with. "
-            "Methods 1 and 2 are not a test of the paper: the default layout was chosen for their means to land "
-            "near its Table 1 (docs/REPRODUCTION.md).",
+            + ones_and_twos,
             "The paper's runs used its own layout (not available), 100 robots, 20 patterns and 100 or 1,000 "
             "generations.", "", "## The paper's claims", "",
             "Effect: the difference of the means (first minus second) with its 95 % bootstrap interval; p: one-sided "
