@@ -23,6 +23,12 @@ PROBE_MAX_STEPS = 300   # at most: a few hundred steps tell the simulation apart
 NEAR_GOAL_MM = 200.0
 
 
+def of_run(world: World, cfg) -> str:
+    """The fingerprint of `world` under a run's config (khepmj.config.Config): its evaluation settings and threads."""
+    e = cfg.evaluation
+    return fingerprint(world, e.max_steps, e.goal_radius_mm, e.noise, e.occlusion, threads=cfg.run.threads)
+
+
 def probe_jobs(world: World) -> tuple[np.ndarray, Jobs]:
     """The fixed genomes and jobs (every genome from every start) the fingerprint evaluates."""
     rng = np.random.default_rng(np.random.SeedSequence([PROBE_SEED, 1]))

@@ -154,7 +154,7 @@ def run(opts: Options) -> int:
     if any(e != ev[methods[0]] for e in ev.values()):
         raise KhepmjError("the methods' configs differ in 'evaluation': a study runs one evaluation for all")
     from khepmj.backends import SimulatorSettings, make_backend
-    from khepmj.fingerprint import fingerprint
+    from khepmj.fingerprint import of_run
     from khepmj.study_progress import Progress
     from khepmj.study_report import write_report
 
@@ -164,7 +164,7 @@ def run(opts: Options) -> int:
     cfg0 = configs[methods[0]]
     world = World(d.arena, model=cfg0.world.model)  # the cells, their test and the fingerprint: the config's robot
     e = cfg0.evaluation
-    fp = fingerprint(world, e.max_steps, e.goal_radius_mm, e.noise, e.occlusion, threads=cfg0.run.threads)
+    fp = of_run(world, cfg0)
     root = Path(opts.out)
     for _, _, path in finished_cells(root):
         theirs = read_json(path / CELL).get("fingerprint") if (path / CELL).is_file() else None

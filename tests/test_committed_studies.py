@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from khepmj import config
-from khepmj.fingerprint import fingerprint
+from khepmj.fingerprint import of_run
 from khepmj.study_report import write_report
 from khepmj.world import World
 
@@ -44,7 +44,5 @@ def test_this_checkout_simulates_a_committed_study_as_its_cells_record(study):
     cell = next(p.parent for p in sorted(study.glob("*/cell.json")))
     recorded = json.loads((cell / "cell.json").read_text())
     cfg, _ = config.load(config_file=cell / "config.yaml")
-    e = cfg.evaluation
-    world = World(cfg.arena, model=cfg.world.model)
-    assert fingerprint(world, e.max_steps, e.goal_radius_mm, e.noise, e.occlusion) == recorded["fingerprint"], (
+    assert of_run(World(cfg.arena, model=cfg.world.model), cfg) == recorded["fingerprint"], (
         f"{cell.relative_to(ROOT)} was simulated with mujoco {recorded['mujoco']}")
