@@ -23,7 +23,7 @@ END = "<!-- end of lead table -->"
 NOT_A_TEST = {1: "the layout was chosen on methods 1 and 2", 2: "the layout was chosen on methods 1 and 2"}
 
 
-def table(methods_csv: Path, calibrated: bool = True) -> list:
+def table(methods_csv: Path, calibrated: bool) -> list:
     """The lead table's lines for one study: a row per method of its methods.csv (`calibrated`: on the
     layout chosen on methods 1 and 2, whose paper numbers it then marks as no test)."""
     out = ["| method | runs | mean success % [95 % CI] | best, worst % | paper: mean (best) % |",
