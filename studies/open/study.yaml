@@ -1,0 +1,26 @@
+# a khepmj study (docs/STUDY.md): `python scripts/study.py --out <this folder>` resumes it,
+# --methods/--seeds grow it, --report <this folder> rewrites its report
+methods:
+- 1
+- 2
+- 6
+- 7
+- 8
+- 9
+seeds:
+- 0
+- 1
+- 2
+- 3
+- 4
+- 5
+- 6
+- 7
+- 8
+- 9
+arena: arena/open.xml
+preset: null
+generations: null
+set: {}
+test_trials: 10
+test_seed: 0
