@@ -19,7 +19,7 @@ import csv, sys
 for row in csv.DictReader(open(f"{sys.argv[1]}/summary.csv")):
     print(f"m{row['method']}-s{row['seed']}")
 PY
-  # .gitignore: the study's own rule keeping checkpoints out, which a clone must have before it resumes
+  # .gitignore: the rule the study wrote to keep its checkpoints out of git, committed with its first cells
   for f in .gitignore study.yaml report.md summary.csv methods.csv claims.csv fitness.png success.png patterns.png points.png; do
     if [ -f "$s/$f" ]; then git add "$s/$f"; fi
   done
