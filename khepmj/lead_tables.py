@@ -1,8 +1,9 @@
-"""The tables docs/REPRODUCTION.md leads with, written from the studies' methods.csv, so that the page a
-reader opens first says what the committed cells say and nothing staler.
+"""The tables docs/REPRODUCTION.md leads with, written from the studies' methods.csv and claims.csv, so
+that the page a reader opens first says what the committed cells say and nothing staler.
 
-A table sits between two marker lines naming its study:
-    <!-- lead table: studies/paper -->
+A table sits between two marker lines naming its kind and its study:
+    <!-- lead table: studies/paper -->      (the methods: runs, mean success and its interval)
+    <!-- lead claims: studies/paper -->     (the paper's claims that have runs on both sides, judged)
     ...
     <!-- end of lead table -->
 `updated` replaces what is between them and leaves every other line of the page as it was.
@@ -15,8 +16,9 @@ from pathlib import Path
 from khepmj.errors import KhepmjError
 from khepmj.paper_results import NAMES, PAPER
 from khepmj.study_folder import load_definition, on_calibrated_layout
+from khepmj.study_report import BEYOND, CLAIMS
 
-BEGIN = re.compile(r"^<!-- lead table: (\S+) -->$")
+BEGIN = re.compile(r"^<!-- lead (table|claims): (\S+) -->$")
 END = "<!-- end of lead table -->"
 # where the paper's number is no test of ours: the default layout was chosen for these two to land near it
 # (on any other layout, e.g. arena/open.xml, they are as much a test as the rest)
@@ -43,8 +45,28 @@ def table(methods_csv: Path, calibrated: bool) -> list:
     return out
 
 
+UNITS = {"success": "points", "sharp_drops": "sharp drops a run", "nn_distance_mm": "mm"}
+
+
+def claims_table(claims_csv: Path) -> list:
+    """The lead claims table's lines for one study: a row per claim of its claims.csv that has runs on both
+    sides (the rest are "not run" there), in report.md's words and numbers, rounded for reading."""
+    texts = [c[0] for c in CLAIMS + BEYOND]
+    out = ["| # | claim | runs | effect [95 % CI] | p (one-sided) | verdict |", "|---|---|---|---|---|---|"]
+    with open(claims_csv, newline="") as f:
+        for r in csv.DictReader(f):
+            if r["verdict"] == "not run":
+                continue
+            k, digits = int(r["claim"]), 2 if r["measure"] == "sharp_drops" else 1
+            effect = (f"{float(r['effect']):+.{digits}f} {UNITS[r['measure']]} "
+                      f"[{float(r['ci_low']):+.{digits}f}, {float(r['ci_high']):+.{digits}f}]")
+            out.append(f"| {k} | {texts[k - 1]}: {r['first']} {r['sense']} {r['second']} | {r['runs']} | {effect} "
+                       f"| {float(r['p_one_sided']):.3f} | {r['verdict']} |")
+    return out
+
+
 def updated(page: Path, root: Path) -> str:
-    """The text of `page` with every lead table written from `root`/<study>/methods.csv."""
+    """The text of `page` with every lead table written from `root`/<study>/methods.csv or claims.csv."""
     lines = page.read_text().split("\n")
     out, i = [], 0
     while i < len(lines):
@@ -55,12 +77,14 @@ def updated(page: Path, root: Path) -> str:
             continue
         end = next((j for j in range(i, len(lines)) if lines[j] == END), None)
         if end is None:
-            raise KhepmjError(f"{page}: the lead table of {begin[1]} has no '{END}' line after it")
-        methods = root / begin[1] / "methods.csv"
-        if not methods.is_file():
-            raise KhepmjError(f"{page}: lead table of {begin[1]}: {methods} does not exist (run "
-                              f"`python scripts/study.py --report {begin[1]}` first)")
-        out += table(methods, on_calibrated_layout(load_definition(root / begin[1])))
+            raise KhepmjError(f"{page}: the lead {begin[1]} of {begin[2]} has no '{END}' line after it")
+        kind, study = begin[1], begin[2]
+        source = root / study / ("methods.csv" if kind == "table" else "claims.csv")
+        if not source.is_file():
+            raise KhepmjError(f"{page}: lead {kind} of {study}: {source} does not exist (run "
+                              f"`python scripts/study.py --report {study}` first)")
+        out += (table(source, on_calibrated_layout(load_definition(root / study))) if kind == "table"
+                else claims_table(source))
         i = end
     return "\n".join(out)
 

@@ -1,4 +1,5 @@
-"""docs/REPRODUCTION.md's lead tables: written from the studies' methods.csv, the rest of the page untouched."""
+"""docs/REPRODUCTION.md's lead tables: written from the studies' methods.csv and claims.csv, the rest of the
+page untouched."""
 
 import subprocess
 import sys
@@ -50,6 +51,31 @@ def test_only_the_calibrated_layout_marks_methods_1_and_2_as_no_test(tmp_path):
     assert rows[1].endswith("| 64.9 (79) |")
 
 
+CLAIMS_HEADER = ("claim,measure,first,second,sense,runs,effect,ci_low,ci_high,p_one_sided,"
+                 "detectable_at_80_power,verdict\n")
+
+
+def test_a_lead_claims_table_shows_the_judged_claims_only(tmp_path):
+    _study(tmp_path, "")
+    (tmp_path / "studies/s/claims.csv").write_text(
+        CLAIMS_HEADER + "1,success,2,3,>,10 / 5,-14.6000,-26.0000,-2.9000,0.9800,21.0000,refuted\n"
+                        "2,success,4,3,>,0 / 5,,,,,,not run\n"
+                        "7,sharp_drops,7,8,>,10 / 10,3.2000,-1.1000,8.9000,0.2910,,not shown at this number of runs\n"
+                        "12,nn_distance_mm,7,6,>,10 / 10,9.5300,-2.7000,21.2000,0.0530,19.0000,"
+                        "not shown at this number of runs\n")
+    page = tmp_path / "page.md"
+    page.write_text(f"<!-- lead claims: studies/s -->\n{END}\n")
+    assert rewrite(page, tmp_path)
+    assert page.read_text().split("\n")[1:-2] == [
+        "| # | claim | runs | effect [95 % CI] | p (one-sided) | verdict |", "|---|---|---|---|---|---|",
+        "| 1 | method 3 is below method 2 (co-evolution alone does not beat the GA with random starts): 2 > 3 "
+        "| 10 / 5 | -14.6 points [-26.0, -2.9] | 0.980 | refuted |",
+        "| 7 | inter-generation fitness stabilises the run: fewer sharp drops (modified): 7 > 8 | 10 / 10 "
+        "| +3.20 sharp drops a run [-1.10, +8.90] | 0.291 | not shown at this number of runs |",
+        "| 12 | fitness sharing spreads the patterns (modified): 7 > 6 | 10 / 10 | +9.5 mm [-2.7, +21.2] | 0.053 "
+        "| not shown at this number of runs |"]
+
+
 def test_a_broken_marker_or_a_missing_study_is_one_clear_error(tmp_path):
     _study(tmp_path, "")
     page = tmp_path / "page.md"
@@ -60,6 +86,9 @@ def test_a_broken_marker_or_a_missing_study_is_one_clear_error(tmp_path):
     with pytest.raises(KhepmjError, match="studies/none/methods.csv does not exist"):
         rewrite(page, tmp_path)
     assert page.read_text() == f"<!-- lead table: studies/none -->\n{END}\n"  # nothing written
+    page.write_text(f"<!-- lead claims: studies/s -->\n{END}\n")
+    with pytest.raises(KhepmjError, match="lead claims of studies/s: .*claims.csv does not exist"):
+        rewrite(page, tmp_path)
 
 
 def test_the_committed_reproduction_page_says_what_the_studies_say():
