@@ -34,8 +34,8 @@ done
 if [ -d studies/rl ] && python scripts/rl_report.py studies/rl > /dev/null; then
   git add studies/rl/{report.md,summary.csv,curve.png}
 fi
-# and the tables docs/REPRODUCTION.md leads with, from the methods.csv just written (the whole page is added:
-# keep other edits to it out of the working tree while this runs)
+# and the tables docs/REPRODUCTION.md leads with, from the methods.csv and claims.csv just written (the
+# whole page is added: keep other edits to it out of the working tree while this runs)
 if python scripts/lead_tables.py > /dev/null; then
   git add docs/REPRODUCTION.md
 fi
