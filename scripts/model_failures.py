@@ -12,9 +12,12 @@ Three measurements, all noise-free so that only the physics differs:
    angles between its rear and the wall's normal: where its heading settles against the wall.
 3. **How it meets the wall.** The same backing, stepped in MuJoCo directly: the share of the steps
    in which the chassis touches the wall, and for the wheeled robot the share of those in which a
-   wheel is off the floor, and its largest pitch (the planar base cannot tip).
+   wheel is off the floor, its largest pitch (the planar base cannot tip) and its wheels' median spin.
+   `--motor-limits` repeats it for the wheeled robot with other motor torque limits (N m; the
+   model's is 0.003): does the robot still tip when its wheels cannot push harder than they grip?
 
     python scripts/model_failures.py studies/paper --method 2 --json docs/model-failures.json
+    python scripts/model_failures.py --motor-limits 0.003 0.0025 0.002 0.0015 0.001
 """
 
 import argparse
@@ -38,11 +41,20 @@ BACK_STEPS = 100
 
 def parse(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("study", type=Path, help="a study folder (its cells' best.npz are tested)")
+    p.add_argument("study", type=Path, nargs="?",
+                   help="a study folder (its cells' best.npz are tested); without one, only --motor-limits")
     p.add_argument("--method", type=int, default=2, help="the method whose cells are tested (default 2)")
     p.add_argument("--arena", default="paper", help="the arena of the success test (default paper)")
+    p.add_argument("--motor-limits", type=float, nargs="+", default=[], metavar="NM",
+                   help="also back the wheeled robot into a wall with each of these motor torque limits (N m)")
     p.add_argument("--json", type=Path, help="write the figures to this file")
-    return p.parse_args(argv)
+    args = p.parse_args(argv)
+    if args.study is None and not args.motor_limits:
+        raise KhepmjError("give a study folder, --motor-limits, or both")
+    bad = [lim for lim in args.motor_limits if not 0 < lim < 1]
+    if bad:
+        raise KhepmjError(f"--motor-limits: {bad[0]:g}: each is a torque in N m, above 0 and below 1")
+    return args
 
 
 def pinned(world, outcomes) -> dict:
@@ -77,28 +89,37 @@ def backing(model: str) -> list[float]:
     return [round(float(np.degrees(-a)), 2) for a in off]
 
 
-def bouncing(model: str) -> dict:
+def bouncing(model: str, motor_limit_nm: float | None = None) -> dict:
     """Per start angle of the backing probe: share of steps touching the wall; for wheels, the share
-    of those with a wheel off the floor, and the largest pitch (degrees); the lowest and highest angle
-    (degrees) of the rear to the wall's normal over the steps."""
+    of those with a wheel off the floor, the largest pitch (degrees) and the wheels' median spin in
+    them (rad/s); the lowest and highest angle (degrees) of the rear to the wall's normal over the
+    steps. `motor_limit_nm` replaces the wheeled model's motor torque limit."""
     import mujoco
 
     from khepmj.motion import WHEEL_SPEED_RAD_S
     from khepmj.world import ROBOT_PREFIX, World
 
     world = World("empty", model=model)
-    m, d = world.model, mujoco.MjData(world.model)
+    m = world.model
+    if motor_limit_nm is not None:
+        if model != "wheeled":
+            raise ValueError("a motor torque limit is the wheeled model's")
+        m.actuator_forcerange[:] = [-motor_limit_nm, motor_limit_nm]
+    d = mujoco.MjData(m)
     chassis = m.geom(ROBOT_PREFIX + "chassis").id
-    wheels = ({m.geom(ROBOT_PREFIX + n).id for n in ("wheel_left", "wheel_right")} if model == "wheeled"
-              else set())
+    names = ("wheel_left", "wheel_right") if model == "wheeled" else ()
+    wheels = {m.geom(ROBOT_PREFIX + n).id for n in names}
+    wheel_dofs = [m.joint(ROBOT_PREFIX + n).dofadr[0] for n in names]
     back = world.motor_ctrl(np.array([[-1.0, -1.0]]) * WHEEL_SPEED_RAD_S)[0]  # action 1: back, no noise
-    rows = {"wall_share": [], "wheel_off_share": [], "max_pitch_deg": [], "heading_range_deg": []}
+    rows = {"wall_share": [], "wheel_off_share": [], "max_pitch_deg": [], "heading_range_deg": [],
+            "wheel_spin_rad_s": []}
     for deg in BACK_ANGLES_DEG:
         mujoco.mj_resetData(m, d)
         q = world.base_qpos
         d.qpos[q:q + world.pose_nq] = world.pose_qpos(900.0, 500.0, np.pi - np.radians(deg))
         at_wall = off = 0
         pitch = 0.0
+        spin = []  # the wheels' mean |speed| in the steps touching the wall
         offsets = []  # the rear's angle to the wall's normal, degrees, after each step
         for _ in range(BACK_STEPS):
             d.ctrl[:] = back
@@ -109,6 +130,7 @@ def bouncing(model: str) -> dict:
             if chassis in touching:
                 at_wall += 1
                 off += not wheels <= floor
+                spin.append(float(np.abs(d.qvel[wheel_dofs]).mean()) if wheel_dofs else 0.0)
             heading = world.poses(d.qpos[None])[2][0]
             offsets.append(-float(np.degrees((heading % (2 * np.pi)) - np.pi)))
             if model == "wheeled":
@@ -118,11 +140,61 @@ def bouncing(model: str) -> dict:
         rows["wheel_off_share"].append(round(off / at_wall, 2) if at_wall else 0.0)
         rows["max_pitch_deg"].append(round(pitch, 2))
         rows["heading_range_deg"].append([round(min(offsets), 2), round(max(offsets), 2)])
+        rows["wheel_spin_rad_s"].append(round(float(np.median(spin)), 1) if spin else 0.0)
     return rows
+
+
+def print_bouncing(label: str, bounce: dict) -> None:
+    print(f"{label}: touches the wall in {bounce['wall_share']} of the steps, a wheel off the floor in "
+          f"{bounce['wheel_off_share']} of those, pitch up to {bounce['max_pitch_deg']} deg, wheels spinning "
+          f"at {bounce['wheel_spin_rad_s']} rad/s, heading between {bounce['heading_range_deg']} deg")
+
+
+def spin_up(motor_limit_nm: float, steps: int = 40) -> dict:
+    """Forward from rest on the open floor, noise off, with this motor torque limit (N m): the control
+    steps until one covers 0.9 of FORWARD_MM_PER_STEP, and the median step after the first five (mm)."""
+    import mujoco
+
+    from khepmj.motion import FORWARD_MM_PER_STEP, WHEEL_SPEED_RAD_S
+    from khepmj.world import World
+
+    world = World("empty")
+    m = world.model
+    m.actuator_forcerange[:] = [-motor_limit_nm, motor_limit_nm]
+    d = mujoco.MjData(m)
+    q = world.base_qpos
+    d.qpos[q:q + world.pose_nq] = world.pose_qpos(500.0, 500.0, 0.0)
+    forward = world.motor_ctrl(np.array([[1.0, 1.0]]) * WHEEL_SPEED_RAD_S)[0]
+    xy = []
+    for _ in range(steps + 1):
+        xy.append([float(v[0]) for v in world.poses(d.qpos[None])[:2]])
+        d.ctrl[:] = forward
+        mujoco.mj_step(m, d)
+    step = np.hypot(*np.diff(np.array(xy), axis=0).T)
+    fast = np.nonzero(step > 0.9 * FORWARD_MM_PER_STEP)[0]
+    return {"steps_to_full_speed": int(fast[0]) + 1 if len(fast) else None,
+            "median_step_mm": round(float(np.median(step[5:])), 2)}
+
+
+def motor_limits(limits: list[float]) -> dict:
+    """The wall probe and the spin-up of the wheeled robot at each motor torque limit (N m)."""
+    out = {}
+    for lim in limits:
+        out[str(lim)] = bouncing("wheeled", motor_limit_nm=lim) | spin_up(lim)
+        print_bouncing(f"wheeled, motor limit {lim} N m (from rest, 0.9 of a full step after "
+                       f"{out[str(lim)]['steps_to_full_speed']} steps; median step {out[str(lim)]['median_step_mm']}"
+                       f" mm), backed in from {list(BACK_ANGLES_DEG)} deg", out[str(lim)])
+    return out
 
 
 def main(argv=None):
     args = parse(argv)
+    if args.study is None:
+        limits = motor_limits(args.motor_limits)
+        if args.json:
+            args.json.write_text(json.dumps({"back_angles_deg": list(BACK_ANGLES_DEG), "noise": False,
+                                             "motor_limits": limits}, indent=1) + "\n")
+        return 0
     from khepmj.protocol import test_jobs
     from khepmj.simulator import BatchSimulator
     from khepmj.world import World
@@ -155,15 +227,13 @@ def main(argv=None):
         f"{m} success {summary[m]['success_rate']:.2f}, pinned {summary[m]['pinned_share']:.2f}, near a wall "
         f"{summary[m]['near_wall_share']:.2f}" for m in MODELS))
     for m in MODELS:
-        print(f"backed into a wall from {list(BACK_ANGLES_DEG)} deg, {m} settles at {back[m]} deg; touches the "
-              f"wall in {bounce[m]['wall_share']} of the steps, a wheel off the floor in "
-              f"{bounce[m]['wheel_off_share']} of those, pitch up to {bounce[m]['max_pitch_deg']} deg, heading "
-              f"between {bounce[m]['heading_range_deg']} deg")
+        print_bouncing(f"backed into a wall from {list(BACK_ANGLES_DEG)} deg, {m} settles at {back[m]} deg", bounce[m])
+    limits = motor_limits(args.motor_limits)
     if args.json:
         args.json.write_text(json.dumps({"study": str(args.study), "method": args.method, "arena": args.arena,
                                          "noise": False, "trials": 1, "cells": rows, "median": summary,
                                          "back_angles_deg": list(BACK_ANGLES_DEG), "backed_settles_deg": back,
-                                         "backed_contact": bounce},
+                                         "backed_contact": bounce, "motor_limits": limits},
                                         indent=1) + "\n")
     return 0
 
