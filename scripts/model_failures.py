@@ -13,11 +13,11 @@ Three measurements, all noise-free so that only the physics differs:
 3. **How it meets the wall.** The same backing, stepped in MuJoCo directly: the share of the steps
    in which the chassis touches the wall, and for the wheeled robot the share of those in which a
    wheel is off the floor, its largest pitch (the planar base cannot tip) and its wheels' median spin.
-   `--motor-limits` repeats it for the wheeled robot with other motor torque limits (N m; the
-   model's is 0.003): does the robot still tip when its wheels cannot push harder than they grip?
+   `--variant` repeats it, and a spin-up from rest, for the wheeled robot with some of its physical
+   settings changed (VARIANTS): which of them makes it tip?
 
     python scripts/model_failures.py studies/paper --method 2 --json docs/model-failures.json
-    python scripts/model_failures.py --motor-limits 0.003 0.0025 0.002 0.0015 0.001
+    python scripts/model_failures.py --variant motor_limit=0.0015 --variant chassis_height_mm=6.5,wall_friction=0
 """
 
 import argparse
@@ -37,24 +37,70 @@ PINNED_MM, PINNED_RAD = 0.5, 0.01
 NEAR_WALL_MM = 40.0
 BACK_ANGLES_DEG = (0, 1, 3, 10, 20, 30, 40)
 BACK_STEPS = 100
+# the wheeled model's settings a --variant may change: (what it is and the values accepted, the lowest
+# value, whether the lowest itself is accepted, the model's own value)
+VARIANTS = {
+    "motor_limit": ("the wheel motors' torque limit, N m, above 0", 0.0, False, 0.003),
+    "chassis_height_mm": ("the height of the chassis collision sphere's centre (where it meets walls), mm, "
+                          "above 0", 0.0, False, 17.0),
+    "wall_friction": ("the sliding friction of the chassis against walls and obstacles, 0 or more", 0.0, True, 1.0),
+    "wall_timeconst_s": ("the time constant of the chassis' contacts (solref), s, 0.02 (two time steps) or more",
+                         0.02, True, 0.02),
+}
 
 
 def parse(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("study", type=Path, nargs="?",
-                   help="a study folder (its cells' best.npz are tested); without one, only --motor-limits")
+                   help="a study folder (its cells' best.npz are tested); without one, only --variant")
     p.add_argument("--method", type=int, default=2, help="the method whose cells are tested (default 2)")
     p.add_argument("--arena", default="paper", help="the arena of the success test (default paper)")
-    p.add_argument("--motor-limits", type=float, nargs="+", default=[], metavar="NM",
-                   help="also back the wheeled robot into a wall with each of these motor torque limits (N m)")
+    p.add_argument("--variant", action="append", default=[], metavar="KEY=VALUE[,KEY=VALUE]",
+                   help="also probe the wheeled robot with these settings changed (repeatable; keys: "
+                        + ", ".join(VARIANTS) + ")")
     p.add_argument("--json", type=Path, help="write the figures to this file")
     args = p.parse_args(argv)
-    if args.study is None and not args.motor_limits:
-        raise KhepmjError("give a study folder, --motor-limits, or both")
-    bad = [lim for lim in args.motor_limits if not 0 < lim < 1]
-    if bad:
-        raise KhepmjError(f"--motor-limits: {bad[0]:g}: each is a torque in N m, above 0 and below 1")
+    if args.study is None and not args.variant:
+        raise KhepmjError("give a study folder, --variant, or both")
+    args.variant = [variant(text) for text in args.variant]
     return args
+
+
+def variant(text: str) -> dict[str, float]:
+    """`KEY=VALUE[,KEY=VALUE]` as {key: value}, each key one of VARIANTS and its value in range."""
+    out = {}
+    for item in text.split(","):
+        key, sep, value = item.partition("=")
+        if key not in VARIANTS or not sep:
+            raise KhepmjError(f"--variant {text}: {item!r} is not KEY=VALUE with KEY one of {', '.join(VARIANTS)}")
+        try:
+            out[key] = float(value)
+        except ValueError:
+            raise KhepmjError(f"--variant {text}: {key} must be a number, got {value!r}") from None
+        what, low, low_ok, _ = VARIANTS[key]
+        if not (out[key] > low or (low_ok and out[key] == low)):
+            raise KhepmjError(f"--variant {text}: {key} = {value}: {what}")
+    return out
+
+
+def wheeled_world(changes: dict[str, float] | None = None):
+    """World("empty") with the wheeled robot's settings in `changes` (VARIANTS) replaced."""
+    from khepmj.world import ROBOT_PREFIX, World
+
+    world = World("empty")
+    m = world.model
+    chassis = m.geom(ROBOT_PREFIX + "chassis").id
+    for key, value in (changes or {}).items():
+        if key == "motor_limit":
+            m.actuator_forcerange[:] = [-value, value]
+        elif key == "chassis_height_mm":
+            m.geom_pos[chassis, 2] = value / 1000.0
+        elif key == "wall_friction":  # the chassis' friction decides its contacts: it has the higher priority
+            m.geom_priority[chassis] = m.geom_priority.max() + 1
+            m.geom_friction[chassis, 0] = value
+        elif key == "wall_timeconst_s":
+            m.geom_solref[chassis, 0] = value
+    return world
 
 
 def pinned(world, outcomes) -> dict:
@@ -89,22 +135,20 @@ def backing(model: str) -> list[float]:
     return [round(float(np.degrees(-a)), 2) for a in off]
 
 
-def bouncing(model: str, motor_limit_nm: float | None = None) -> dict:
+def bouncing(model: str, changes: dict[str, float] | None = None) -> dict:
     """Per start angle of the backing probe: share of steps touching the wall; for wheels, the share
     of those with a wheel off the floor, the largest pitch (degrees) and the wheels' median spin in
     them (rad/s); the lowest and highest angle (degrees) of the rear to the wall's normal over the
-    steps. `motor_limit_nm` replaces the wheeled model's motor torque limit."""
+    steps. `changes` (VARIANTS) alter the wheeled model."""
     import mujoco
 
     from khepmj.motion import WHEEL_SPEED_RAD_S
     from khepmj.world import ROBOT_PREFIX, World
 
-    world = World("empty", model=model)
+    if changes and model != "wheeled":
+        raise ValueError("VARIANTS are the wheeled model's settings")
+    world = wheeled_world(changes) if model == "wheeled" else World("empty", model=model)
     m = world.model
-    if motor_limit_nm is not None:
-        if model != "wheeled":
-            raise ValueError("a motor torque limit is the wheeled model's")
-        m.actuator_forcerange[:] = [-motor_limit_nm, motor_limit_nm]
     d = mujoco.MjData(m)
     chassis = m.geom(ROBOT_PREFIX + "chassis").id
     names = ("wheel_left", "wheel_right") if model == "wheeled" else ()
@@ -150,17 +194,15 @@ def print_bouncing(label: str, bounce: dict) -> None:
           f"at {bounce['wheel_spin_rad_s']} rad/s, heading between {bounce['heading_range_deg']} deg")
 
 
-def spin_up(motor_limit_nm: float, steps: int = 40) -> dict:
-    """Forward from rest on the open floor, noise off, with this motor torque limit (N m): the control
-    steps until one covers 0.9 of FORWARD_MM_PER_STEP, and the median step after the first five (mm)."""
+def spin_up(changes: dict[str, float] | None = None, steps: int = 40) -> dict:
+    """The wheeled robot (with `changes`, VARIANTS) forward from rest on the open floor, noise off: the
+    control steps until one covers 0.9 of FORWARD_MM_PER_STEP, and the median step after the first five (mm)."""
     import mujoco
 
     from khepmj.motion import FORWARD_MM_PER_STEP, WHEEL_SPEED_RAD_S
-    from khepmj.world import World
 
-    world = World("empty")
+    world = wheeled_world(changes)
     m = world.model
-    m.actuator_forcerange[:] = [-motor_limit_nm, motor_limit_nm]
     d = mujoco.MjData(m)
     q = world.base_qpos
     d.qpos[q:q + world.pose_nq] = world.pose_qpos(500.0, 500.0, 0.0)
@@ -176,24 +218,25 @@ def spin_up(motor_limit_nm: float, steps: int = 40) -> dict:
             "median_step_mm": round(float(np.median(step[5:])), 2)}
 
 
-def motor_limits(limits: list[float]) -> dict:
-    """The wall probe and the spin-up of the wheeled robot at each motor torque limit (N m)."""
-    out = {}
-    for lim in limits:
-        out[str(lim)] = bouncing("wheeled", motor_limit_nm=lim) | spin_up(lim)
-        print_bouncing(f"wheeled, motor limit {lim} N m (from rest, 0.9 of a full step after "
-                       f"{out[str(lim)]['steps_to_full_speed']} steps; median step {out[str(lim)]['median_step_mm']}"
-                       f" mm), backed in from {list(BACK_ANGLES_DEG)} deg", out[str(lim)])
+def variants(changes: list[dict[str, float]]) -> list[dict]:
+    """The wall probe and the spin-up of the wheeled robot with each set of changes (VARIANTS)."""
+    out = []
+    for change in changes:
+        row = {"changes": change} | bouncing("wheeled", change) | spin_up(change)
+        out.append(row)
+        label = ", ".join(f"{k}={v:g}" for k, v in change.items())
+        print_bouncing(f"wheeled, {label} (from rest, 0.9 of a full step after {row['steps_to_full_speed']} steps; "
+                       f"median step {row['median_step_mm']} mm), backed in from {list(BACK_ANGLES_DEG)} deg", row)
     return out
 
 
 def main(argv=None):
     args = parse(argv)
     if args.study is None:
-        limits = motor_limits(args.motor_limits)
+        rows = variants(args.variant)
         if args.json:
             args.json.write_text(json.dumps({"back_angles_deg": list(BACK_ANGLES_DEG), "noise": False,
-                                             "motor_limits": limits}, indent=1) + "\n")
+                                             "variants": rows}, indent=1) + "\n")
         return 0
     from khepmj.protocol import test_jobs
     from khepmj.simulator import BatchSimulator
@@ -228,12 +271,12 @@ def main(argv=None):
         f"{summary[m]['near_wall_share']:.2f}" for m in MODELS))
     for m in MODELS:
         print_bouncing(f"backed into a wall from {list(BACK_ANGLES_DEG)} deg, {m} settles at {back[m]} deg", bounce[m])
-    limits = motor_limits(args.motor_limits)
+    changed = variants(args.variant)
     if args.json:
         args.json.write_text(json.dumps({"study": str(args.study), "method": args.method, "arena": args.arena,
                                          "noise": False, "trials": 1, "cells": rows, "median": summary,
                                          "back_angles_deg": list(BACK_ANGLES_DEG), "backed_settles_deg": back,
-                                         "backed_contact": bounce, "motor_limits": limits},
+                                         "backed_contact": bounce, "variants": changed},
                                         indent=1) + "\n")
     return 0
 

@@ -4,6 +4,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import mujoco
+import numpy as np
+import pytest
+
+from khepmj.world import ROBOT_PREFIX
+
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "scripts"))
 
@@ -38,19 +44,47 @@ def test_backed_into_a_wall_the_wheeled_robot_tips_and_bounces_the_planar_base_s
     assert all(lo >= 0.0 for a, (lo, _) in zip(angles, planar["heading_range_deg"]) if a > 0), planar
 
 
+
 def test_with_a_motor_too_weak_to_slip_its_wheels_the_wheeled_robot_still_tips_at_walls():
     # 0.0015 N m pushes 0.23 N at a 6.5 mm wheel's rim, under the 0.33 N it grips (friction 1, half of
     # 67 g): the wheels cannot slip on the floor, yet from 3-40 degrees the robot lifts one at the wall
-    weak = model_failures.bouncing("wheeled", motor_limit_nm=0.0015)
+    weak = model_failures.bouncing("wheeled", {"motor_limit": 0.0015})
     angles = model_failures.BACK_ANGLES_DEG
     assert all(w > 0.9 for a, w in zip(angles, weak["wheel_off_share"]) if a >= 3), weak
     assert all(p > 4.0 for a, p in zip(angles, weak["max_pitch_deg"]) if a >= 3), weak
+    # and it still reaches full speed, later than with the model's own limit
+    assert model_failures.spin_up({"motor_limit": 0.0015})["steps_to_full_speed"] > \
+        model_failures.spin_up()["steps_to_full_speed"]
 
 
-def test_motor_limits_are_checked_in_one_line():
-    for args, line in ((["--motor-limits", "0.002", "0"], "--motor-limits: 0: each is a torque in N m, above 0 and "
-                        "below 1"), (["--motor-limits=-0.001"], "--motor-limits: -0.001: each is a torque in N m, "
-                        "above 0 and below 1"), ([], "give a study folder, --motor-limits, or both")):
+def test_each_variant_key_names_the_models_own_value():
+    m = model_failures.wheeled_world().model
+    chassis = m.geom(ROBOT_PREFIX + "chassis").id
+    walls = [g for g in range(m.ngeom) if m.geom_bodyid[g] == 0 and m.geom_type[g] != mujoco.mjtGeom.mjGEOM_PLANE]
+    own = {k: v[3] for k, v in model_failures.VARIANTS.items()}
+    assert np.allclose(m.actuator_forcerange, [[-own["motor_limit"], own["motor_limit"]]] * 2)
+    assert m.geom_pos[chassis, 2] * 1000 == pytest.approx(own["chassis_height_mm"])
+    assert max(m.geom_friction[chassis, 0], *m.geom_friction[walls, 0]) == own["wall_friction"]
+    assert m.geom_solref[chassis, 0] == own["wall_timeconst_s"]
+    # a variant's change lands where the probe meets the wall
+    changed = model_failures.wheeled_world({"wall_friction": 0.0, "chassis_height_mm": 6.5}).model
+    assert changed.geom_friction[chassis, 0] == 0.0
+    assert changed.geom_priority[chassis] > changed.geom_priority[walls].max()
+    assert changed.geom_pos[chassis, 2] == pytest.approx(0.0065)
+
+
+def test_bad_variants_are_refused_in_one_line():
+    keys = "motor_limit, chassis_height_mm, wall_friction, wall_timeconst_s"
+    for args, line in (
+            (["--variant", "motor_limit=0"], "--variant motor_limit=0: motor_limit = 0: the wheel motors' torque "
+             "limit, N m, above 0"),
+            (["--variant", "wall_timeconst_s=0.01"], "--variant wall_timeconst_s=0.01: wall_timeconst_s = 0.01: the "
+             "time constant of the chassis' contacts (solref), s, 0.02 (two time steps) or more"),
+            (["--variant", "motor_limit=0.002,mass=3"], f"--variant motor_limit=0.002,mass=3: 'mass=3' is not "
+             f"KEY=VALUE with KEY one of {keys}"),
+            (["--variant", "wall_friction=high"], "--variant wall_friction=high: wall_friction must be a number, "
+             "got 'high'"),
+            ([], "give a study folder, --variant, or both")):
         r = subprocess.run([sys.executable, str(ROOT / "scripts" / "model_failures.py"), *args],
                            capture_output=True, text=True, cwd=ROOT)
         assert r.returncode == 2 and "Traceback" not in r.stderr
