@@ -46,6 +46,8 @@ VARIANTS = {
     "wall_friction": ("the sliding friction of the chassis against walls and obstacles, 0 or more", 0.0, True, 1.0),
     "wall_timeconst_s": ("the time constant of the chassis' contacts (solref), s, 0.02 (two time steps) or more",
                          0.02, True, 0.02),
+    # 0: the wheels' servo torques are applied from outside the robot, so the chassis feels no reaction
+    "motor_reaction": ("1 (the motors push back on the chassis) or 0 (they do not)", 0.0, True, 1.0),
 }
 
 
@@ -78,13 +80,15 @@ def variant(text: str) -> dict[str, float]:
         except ValueError:
             raise KhepmjError(f"--variant {text}: {key} must be a number, got {value!r}") from None
         what, low, low_ok, _ = VARIANTS[key]
-        if not (out[key] > low or (low_ok and out[key] == low)):
+        in_range = out[key] > low or (low_ok and out[key] == low)
+        if not in_range or (key == "motor_reaction" and out[key] not in (0, 1)):
             raise KhepmjError(f"--variant {text}: {key} = {value}: {what}")
     return out
 
 
 def wheeled_world(changes: dict[str, float] | None = None):
-    """World("empty") with the wheeled robot's settings in `changes` (VARIANTS) replaced."""
+    """World("empty") with the wheeled robot's settings in `changes` (VARIANTS) replaced, and the wheel
+    servos' (kv, torque limit) where they act from outside the robot (motor_reaction 0), else None."""
     from khepmj.world import ROBOT_PREFIX, World
 
     world = World("empty")
@@ -100,7 +104,30 @@ def wheeled_world(changes: dict[str, float] | None = None):
             m.geom_friction[chassis, 0] = value
         elif key == "wall_timeconst_s":
             m.geom_solref[chassis, 0] = value
-    return world
+    servo = None
+    if (changes or {}).get("motor_reaction", 1.0) == 0.0:
+        servo = (m.actuator_gainprm[:, 0].copy(), m.actuator_forcerange[:, 1].copy())
+        m.actuator_gainprm[:, 0] = m.actuator_biasprm[:, 2] = 0.0  # the actuators do nothing
+    return world, servo
+
+
+def drive(world, d, ctrl, servo=None) -> None:
+    """One physics step under the actuator controls `ctrl`; with `servo` (kv, torque limit), the wheel
+    servos' torques (the same law and limit) act on the wheels from outside the robot instead."""
+    import mujoco
+
+    from khepmj.world import ROBOT_PREFIX
+
+    m = world.model
+    d.ctrl[:] = ctrl
+    if servo is not None:
+        mujoco.mj_kinematics(m, d)
+        for a, name in enumerate(("wheel_left", "wheel_right")):
+            tau = np.clip(servo[0][a] * (ctrl[a] - d.qvel[m.joint(ROBOT_PREFIX + name).dofadr[0]]),
+                          -servo[1][a], servo[1][a])
+            body = m.body(ROBOT_PREFIX + name).id
+            d.xfrc_applied[body, 3:6] = tau * d.xmat[body].reshape(3, 3)[:, 1]  # about the wheel's axle
+    mujoco.mj_step(m, d)
 
 
 def pinned(world, outcomes) -> dict:
@@ -147,7 +174,7 @@ def bouncing(model: str, changes: dict[str, float] | None = None) -> dict:
 
     if changes and model != "wheeled":
         raise ValueError("VARIANTS are the wheeled model's settings")
-    world = wheeled_world(changes) if model == "wheeled" else World("empty", model=model)
+    world, servo = wheeled_world(changes) if model == "wheeled" else (World("empty", model=model), None)
     m = world.model
     d = mujoco.MjData(m)
     chassis = m.geom(ROBOT_PREFIX + "chassis").id
@@ -166,8 +193,7 @@ def bouncing(model: str, changes: dict[str, float] | None = None) -> dict:
         spin = []  # the wheels' mean |speed| in the steps touching the wall
         offsets = []  # the rear's angle to the wall's normal, degrees, after each step
         for _ in range(BACK_STEPS):
-            d.ctrl[:] = back
-            mujoco.mj_step(m, d)
+            drive(world, d, back, servo)
             touching = {g for c in d.contact[:d.ncon] for g in (c.geom1, c.geom2)}
             floor = {g for c in d.contact[:d.ncon] if chassis not in (c.geom1, c.geom2)
                      for g in (c.geom1, c.geom2)}
@@ -201,7 +227,7 @@ def spin_up(changes: dict[str, float] | None = None, steps: int = 40) -> dict:
 
     from khepmj.motion import FORWARD_MM_PER_STEP, WHEEL_SPEED_RAD_S
 
-    world = wheeled_world(changes)
+    world, servo = wheeled_world(changes)
     m = world.model
     d = mujoco.MjData(m)
     q = world.base_qpos
@@ -210,8 +236,7 @@ def spin_up(changes: dict[str, float] | None = None, steps: int = 40) -> dict:
     xy = []
     for _ in range(steps + 1):
         xy.append([float(v[0]) for v in world.poses(d.qpos[None])[:2]])
-        d.ctrl[:] = forward
-        mujoco.mj_step(m, d)
+        drive(world, d, forward, servo)
     step = np.hypot(*np.diff(np.array(xy), axis=0).T)
     fast = np.nonzero(step > 0.9 * FORWARD_MM_PER_STEP)[0]
     return {"steps_to_full_speed": int(fast[0]) + 1 if len(fast) else None,

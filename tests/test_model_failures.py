@@ -58,7 +58,9 @@ def test_with_a_motor_too_weak_to_slip_its_wheels_the_wheeled_robot_still_tips_a
 
 
 def test_each_variant_key_names_the_models_own_value():
-    m = model_failures.wheeled_world().model
+    world, servo = model_failures.wheeled_world()
+    m = world.model
+    assert servo is None
     chassis = m.geom(ROBOT_PREFIX + "chassis").id
     walls = [g for g in range(m.ngeom) if m.geom_bodyid[g] == 0 and m.geom_type[g] != mujoco.mjtGeom.mjGEOM_PLANE]
     own = {k: v[3] for k, v in model_failures.VARIANTS.items()}
@@ -67,14 +69,21 @@ def test_each_variant_key_names_the_models_own_value():
     assert max(m.geom_friction[chassis, 0], *m.geom_friction[walls, 0]) == own["wall_friction"]
     assert m.geom_solref[chassis, 0] == own["wall_timeconst_s"]
     # a variant's change lands where the probe meets the wall
-    changed = model_failures.wheeled_world({"wall_friction": 0.0, "chassis_height_mm": 6.5}).model
+    changed = model_failures.wheeled_world({"wall_friction": 0.0, "chassis_height_mm": 6.5})[0].model
     assert changed.geom_friction[chassis, 0] == 0.0
     assert changed.geom_priority[chassis] > changed.geom_priority[walls].max()
     assert changed.geom_pos[chassis, 2] == pytest.approx(0.0065)
 
 
+def test_wheels_driven_from_outside_the_robot_move_it_as_its_motors_do():
+    # the same servo law and limit, without the reaction on the chassis: the same spin-up on the floor
+    own, outside = model_failures.spin_up(), model_failures.spin_up({"motor_reaction": 0})
+    assert abs(own["steps_to_full_speed"] - outside["steps_to_full_speed"]) <= 1
+    assert outside["median_step_mm"] == pytest.approx(own["median_step_mm"], abs=0.1)
+
+
 def test_bad_variants_are_refused_in_one_line():
-    keys = "motor_limit, chassis_height_mm, wall_friction, wall_timeconst_s"
+    keys = "motor_limit, chassis_height_mm, wall_friction, wall_timeconst_s, motor_reaction"
     for args, line in (
             (["--variant", "motor_limit=0"], "--variant motor_limit=0: motor_limit = 0: the wheel motors' torque "
              "limit, N m, above 0"),
@@ -82,6 +91,8 @@ def test_bad_variants_are_refused_in_one_line():
              "time constant of the chassis' contacts (solref), s, 0.02 (two time steps) or more"),
             (["--variant", "motor_limit=0.002,mass=3"], f"--variant motor_limit=0.002,mass=3: 'mass=3' is not "
              f"KEY=VALUE with KEY one of {keys}"),
+            (["--variant", "motor_reaction=0.5"], "--variant motor_reaction=0.5: motor_reaction = 0.5: 1 (the "
+             "motors push back on the chassis) or 0 (they do not)"),
             (["--variant", "wall_friction=high"], "--variant wall_friction=high: wall_friction must be a number, "
              "got 'high'"),
             ([], "give a study folder, --variant, or both")):
