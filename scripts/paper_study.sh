@@ -6,7 +6,7 @@
 #   nohup bash scripts/paper_study.sh > studies/paper_study.log 2>&1 &
 # The wheeled robot (the default), because the planar one, cheaper by 2.2x, did not evolve the same:
 # 10 runs of method 2 gave 66.9 % on wheels and 47.3 % on the planar base, intervals apart
-# (docs/REPRODUCTION.md). About 75 hours of 2 cores in all (docs/PERFORMANCE.md); what the issues require
+# (docs/REPRODUCTION.md). About 58 hours of 2 cores in all, measured (docs/PERFORMANCE.md); what the issues require
 # comes first (steps 1-7), the optional last (step 8).
 set -euo pipefail
 cd "$(dirname "$0")/.."
