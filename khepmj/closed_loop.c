@@ -22,8 +22,8 @@
 typedef struct {
   // world
   int base_qpos;                   // qpos address of the robot's pose
-  int pose_kind;                   // 0: a free joint (x y z qw qx qy qz), 1: planar (x y yaw)
-  int pose_nq;                     // 7 or 3: qpos entries of the pose (recorded in path)
+  int pose_kind;                   // 0: a free joint (x y z qw qx qy qz), 1: planar (x y yaw), 2: upright (x y z yaw)
+  int pose_nq;                     // 7, 3 or 4: qpos entries of the pose (recorded in path)
   int nu;                          // actuators: 2 wheels, or the planar base's 3 servos
   double action_wheels[4][2];      // (left, right) wheel directions of the paper's four actions
   double motor_map[3][2];          // actuator controls from wheel speeds (khepmj.motion.motor_map)
@@ -261,7 +261,7 @@ static void motor_command(const Episodes* e, int action, const double* u, double
     wheel[0] = wheel[0] * factor;
     wheel[1] = wheel[1] * factor;
   }
-  if (e->pose_kind == 0) {
+  if (e->pose_kind != 1) {  // wheels: the actuators are theirs
     ctrl[0] = wheel[0];
     ctrl[1] = wheel[1];
     return;
@@ -271,6 +271,7 @@ static void motor_command(const Episodes* e, int action, const double* u, double
 
 static double heading_of(const Episodes* e, const double* q) {
   if (e->pose_kind == 1) return remainder_py(q[2] + M_PI, 2 * M_PI) - M_PI;  // as World.poses wraps it
+  if (e->pose_kind == 2) return remainder_py(q[3] + M_PI, 2 * M_PI) - M_PI;
   double w = q[3], qx = q[4], qy = q[5], qz = q[6];  // the free joint's (x y z w qx qy qz)
   return atan2(2.0 * (w * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));
 }

@@ -25,9 +25,10 @@ def _rng(lo=None, hi=None, lo_open=False):
 
 @dataclass
 class World:
-    # the robot model (khepmj.world.ROBOT_MODELS): the wheeled Khepera, or a planar base with
-    # the same chassis and sensors (docs/MODEL.md; about 2.5x cheaper to simulate)
-    model: str = field(default="wheeled", metadata={"choices": ("wheeled", "planar")})
+    # the robot model (khepmj.world.ROBOT_MODELS): the wheeled Khepera, the same held upright (it
+    # cannot tip), or a planar base with the same chassis and sensors (docs/MODEL.md; about 2.5x
+    # cheaper to simulate)
+    model: str = field(default="wheeled", metadata={"choices": ("wheeled", "upright", "planar")})
 
 
 @dataclass

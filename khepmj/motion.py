@@ -46,11 +46,11 @@ PLANAR_SPEED_M_S = FORWARD_MM_PER_STEP / 1000.0 / CONTROL_PERIOD_S
 def motor_map(model: str) -> np.ndarray:
     """(nu, 2): the model's actuator controls from the wheel speeds (left, right) in rad/s.
 
-    wheeled: the wheels themselves. planar: each wheel's ground speed (m/s, the base's forward
+    wheeled and upright: the wheels themselves. planar: each wheel's ground speed (m/s, the base's forward
     velocity at the wheel's contact point; full speed covers FORWARD_MM_PER_STEP, and opposite
     speeds turn 2 * FORWARD_MM_PER_STEP / WHEEL_BASE_MM per step), and 0 sideways.
     """
-    if model == "wheeled":
+    if model in ("wheeled", "upright"):
         return np.eye(2)
     k = PLANAR_SPEED_M_S / WHEEL_SPEED_RAD_S
     return np.array([[k, 0.0], [0.0, k], [0.0, 0.0]])

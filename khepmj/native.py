@@ -160,6 +160,8 @@ def _ptr(a: np.ndarray, ctype):
 # MuJoCo's own rangefinders in mj_step and its profiling timers on the system clock, untouched
 # (the numpy loop's way, and the whole native loop's before issue 11).
 RAY_MODES = ("mujoco", "skip", "all")
+# closed_loop.c's pose_kind: how it reads a pose from qpos, per robot model (World.poses)
+POSE_KINDS = ("wheeled", "planar", "upright")
 RAY_MARGIN_MM = 1.0  # a ray's reach beyond the IR range, against rounding
 
 
@@ -196,7 +198,7 @@ def run_episodes(lib, world, genomes: np.ndarray, genome: np.ndarray, keys: np.n
     path = np.zeros((n, max_steps + 1, world.pose_nq)) if trajectory else None
     e = Episodes()
     e.base_qpos, e.substeps, e.nlamp = world.base_qpos, motion.SUBSTEPS, len(world.lamps_mm)
-    e.pose_kind, e.pose_nq, e.nu = int(world.robot_model == "planar"), world.pose_nq, m.nu
+    e.pose_kind, e.pose_nq, e.nu = POSE_KINDS.index(world.robot_model), world.pose_nq, m.nu
     for a in range(4):
         e.action_wheels[a][:] = [float(v) for v in motion.ACTION_WHEELS[a]]
     for i in range(m.nu):

@@ -18,9 +18,17 @@ from khepmj.fitness import GOAL_RADIUS_MM
 
 ROOT = Path(__file__).resolve().parent.parent
 ROBOT_XML = ROOT / "models" / "khepera.xml"
-# the robot models a run can choose (config key world.model): the wheeled Khepera, and a
-# planar base with the same chassis and sensors that MuJoCo steps about 2.5x cheaper
-ROBOT_MODELS = {"wheeled": ROBOT_XML, "planar": ROOT / "models" / "khepera-planar.xml"}
+# the robot models a run can choose (config key world.model): the wheeled Khepera; the same
+# robot held upright (slide x, y, z and a yaw hinge in place of the free joint: it cannot pitch
+# or roll, so it cannot tip at a wall, docs/MODEL.md); and a planar base with the same chassis
+# and sensors that MuJoCo steps about 2.5x cheaper
+ROBOT_MODELS = {"wheeled": ROBOT_XML, "upright": ROBOT_XML, "planar": ROOT / "models" / "khepera-planar.xml"}
+WHEELED_MODELS = ("wheeled", "upright")  # driven by their wheels' motors on a floor with gravity
+# each model's joints that place the robot (the first ones of its frame), and so its pose in qpos
+BASE_JOINTS = {"wheeled": (mujoco.mjtJoint.mjJNT_FREE,),  # x y z qw qx qy qz
+               "upright": (mujoco.mjtJoint.mjJNT_SLIDE,) * 3 + (mujoco.mjtJoint.mjJNT_HINGE,),  # x y z yaw
+               "planar": (mujoco.mjtJoint.mjJNT_SLIDE,) * 2 + (mujoco.mjtJoint.mjJNT_HINGE,)}  # x y yaw
+POSE_NQ = {"wheeled": 7, "upright": 4, "planar": 3}
 DEFAULT_MODEL = "wheeled"
 ARENA_DIR = ROOT / "arena"
 DEFAULT_ARENA = ARENA_DIR / "paper.xml"
@@ -38,10 +46,12 @@ OBSTACLE_RGBA = (0.55, 0.40, 0.28, 1.0)
 DEFAULT_GEOM_RGBA = (0.5, 0.5, 0.5, 1.0)  # MuJoCo's, for a geom without rgba or material
 # the robot's geoms that only pictures need: the native loop's model goes without them
 VISUAL_ONLY = {"wheeled": ("heading_mark", "wheel_left_visual", "wheel_right_visual"),
+               "upright": ("heading_mark", "wheel_left_visual", "wheel_right_visual"),
                "planar": ("chassis_visual", "heading_mark", "caster_front", "caster_back", "wheel_left_visual",
                           "wheel_right_visual")}
 # what each model's actuators are, in the order both closed loops write ctrl
-MOTORS = {"wheeled": ("motor_left", "motor_right"), "planar": ("left", "right", "lateral")}
+MOTORS = {"wheeled": ("motor_left", "motor_right"), "upright": ("motor_left", "motor_right"),
+          "planar": ("left", "right", "lateral")}
 # Exact speed-ups (the same trajectories bit for bit, tests/test_simulator.py): no BVH midphase
 # (a handful of primitive geoms) and no island discovery (one robot is one island).
 SPEED_FLAGS = int(mujoco.mjtDisableBit.mjDSBL_MIDPHASE) | int(mujoco.mjtDisableBit.mjDSBL_ISLAND)
@@ -111,12 +121,9 @@ class World:
     def _read_robot(self):
         m = self.model
         chassis = m.body(ROBOT_PREFIX + "chassis").id
-        if self.robot_model == "wheeled":
-            frame = int(m.body_parentid[chassis])  # holds the free joint
-            kinds = [mujoco.mjtJoint.mjJNT_FREE]
-        else:  # the chassis holds slide x, slide y and the yaw hinge
-            frame = chassis
-            kinds = [mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_HINGE]
+        # the wheeled robots' attachment frame holds their base joints; the planar chassis its own
+        frame = int(m.body_parentid[chassis]) if self.robot_model in WHEELED_MODELS else chassis
+        kinds = BASE_JOINTS[self.robot_model]
         self._robot_bodies = {b for b in range(m.nbody) if _root_is(m, b, frame)}
         self.chassis_body = chassis
         base = int(m.body_jntadr[frame])
@@ -125,8 +132,7 @@ class World:
             raise KhepmjError(f"arena file {self.arena_path}: the robot must stand free on the floor, "
                               "not inside a body of the arena")
         self.base_qpos = int(m.jnt_qposadr[base])
-        # the robot's pose in qpos: the free joint's (x y z qw qx qy qz) or the planar (x y yaw)
-        self.pose_nq = 7 if self.robot_model == "wheeled" else 3
+        self.pose_nq = POSE_NQ[self.robot_model]
         # both closed loops write the controls in this order (world.motor_ctrl)
         motors = [m.actuator(i).name for i in range(m.nu)]
         if motors != [ROBOT_PREFIX + n for n in MOTORS[self.robot_model]]:
@@ -160,7 +166,7 @@ class World:
         velocities, the differential drive's (khepmj.motion.motor_map). The C loop computes
         the same products (closed_loop.c, motor_command).
         """
-        if self.robot_model == "wheeled":
+        if self.robot_model in WHEELED_MODELS:
             return wheel_speeds
         k = self.motor_map
         return wheel_speeds[:, 0:1] * k[None, :, 0] + wheel_speeds[:, 1:2] * k[None, :, 1]
@@ -171,8 +177,9 @@ class World:
         q = self.base_qpos if q is None else q
         x = qpos[:, q] * 1000.0
         y = qpos[:, q + 1] * 1000.0
-        if self.robot_model == "planar":
-            return x, y, (qpos[:, q + 2] + np.pi) % (2 * np.pi) - np.pi
+        if self.robot_model != "wheeled":  # a yaw hinge: the planar base's third entry, the upright's fourth
+            yaw = qpos[:, q + POSE_NQ[self.robot_model] - 1]
+            return x, y, (yaw + np.pi) % (2 * np.pi) - np.pi
         w, qx, qy, qz = qpos[:, q + 3], qpos[:, q + 4], qpos[:, q + 5], qpos[:, q + 6]
         return x, y, np.arctan2(2.0 * (w * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
 
@@ -180,6 +187,8 @@ class World:
         """The robot's pose as its qpos entries (pose_nq,), at rest on the floor."""
         if self.robot_model == "planar":
             return np.array([x_mm / 1000.0, y_mm / 1000.0, heading])
+        if self.robot_model == "upright":
+            return np.array([x_mm / 1000.0, y_mm / 1000.0, 0.0, heading])
         return np.array([x_mm / 1000.0, y_mm / 1000.0, 0.0, np.cos(heading / 2), 0.0, 0.0, np.sin(heading / 2)])
 
     @property
@@ -416,6 +425,10 @@ def _compose(arena_path: Path, model: str = DEFAULT_MODEL, drop=()) -> mjcf.Root
     frame = arena.worldbody.attach(robot)
     if model == "wheeled":  # the planar model carries its own three joints
         frame.add("freejoint", name="base")
+    elif model == "upright":  # the floor still carries it (gravity, wheel contacts): only tipping is gone
+        for name, kind, axis in (("base_x", "slide", "1 0 0"), ("base_y", "slide", "0 1 0"),
+                                 ("base_z", "slide", "0 0 1"), ("base_yaw", "hinge", "0 0 1")):
+            frame.add("joint", name=name, type=kind, axis=axis)
     # a small arena: rollout resets each robot's mjData once per control step, and
     # resetting the default 13 MB arena costs more than the physics step itself
     arena.size.memory = ARENA_MEMORY

@@ -23,7 +23,7 @@ def rng():
     return np.random.default_rng(12345)
 
 
-@pytest.fixture(scope="session", params=["wheeled", "planar"])
+@pytest.fixture(scope="session", params=["wheeled", "upright", "planar"])
 def model_empty_world(request):
     """The empty arena with each robot model (world.model)."""
     return World("empty", model=request.param)

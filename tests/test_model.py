@@ -117,13 +117,37 @@ def test_planar_world_poses_and_motors(planar_corner_world):
     assert (ctrl[:, 2] == 0).all(), "no sideways command"
 
 
+def test_upright_world_is_the_wheeled_robot_that_cannot_tip():
+    """world.model=upright: the wheeled robot's bodies, wheels and motors on slide x, y, z and a yaw
+    hinge; its pose reads back, and driven hard into a wall its chassis stays exactly level."""
+    wheeled, w = World("empty"), World("empty", model="upright")
+    frame = int(w.model.body_parentid[w.chassis_body])
+    joints = range(w.model.body_jntadr[frame], w.model.body_jntadr[frame] + w.model.body_jntnum[frame])
+    names = [w.model.joint(j).name.rstrip("/") for j in joints]
+    assert names == [f"khepera/{n}" for n in ("base_x", "base_y", "base_z", "base_yaw")]
+    assert (w.pose_nq, w.model.nq, w.model.nu) == (4, 6, 2)
+    assert w.model.body_subtreemass[0] == pytest.approx(wheeled.model.body_subtreemass[0])
+    np.testing.assert_array_equal(w.model.geom_size, wheeled.model.geom_size)
+    np.testing.assert_array_equal(w.motor_ctrl(np.array([[3.0, -2.0]])), [[3.0, -2.0]])
+    qpos = w.initial_states(300.0, 200.0, 3.5)[:, w.qpos_offset:w.qpos_offset + w.model.nq]
+    x, y, heading = w.poses(qpos)
+    assert (x[0], y[0]) == pytest.approx((300.0, 200.0)) and heading[0] == pytest.approx(3.5 - 2 * np.pi)
+    d = mujoco.MjData(w.model)
+    d.qpos[w.base_qpos:w.base_qpos + 4] = w.pose_qpos(900.0, 500.0, 0.2)
+    d.ctrl[:] = 100.0  # full torque into the +x wall
+    for _ in range(300):
+        mujoco.mj_step(w.model, d)
+    assert w.poses(d.qpos[None])[0][0] > 960.0, "it reached the wall (at 1000 mm less its 27.5 mm radius)"
+    np.testing.assert_allclose(d.xmat[w.chassis_body].reshape(3, 3)[:, 2], [0, 0, 1], atol=1e-12)
+
+
 def test_world_model_config_key(tmp_path):
     from khepmj import config
 
     cfg, _ = config.load(5, overrides=["world.model=planar"])
     assert cfg.world.model == "planar" and cfg.to_dict()["world"] == {"model": "planar"}
     assert config.load(5)[0].world.model == "wheeled"
-    with pytest.raises(KhepmjError, match="'world.model' = 'tracked' is not one of wheeled, planar"):
+    with pytest.raises(KhepmjError, match="'world.model' = 'tracked' is not one of wheeled, upright, planar"):
         config.load(5, overrides=["world.model=tracked"])
-    with pytest.raises(KhepmjError, match="robot model 'tracked' is not one of: wheeled, planar"):
+    with pytest.raises(KhepmjError, match="robot model 'tracked' is not one of: wheeled, upright, planar"):
         World("paper", model="tracked")

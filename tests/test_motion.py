@@ -1,4 +1,4 @@
-"""Motion calibrated to Khepera Simulator 2.0: 5 mm per forward step, 0.2 rad per turn step, on both models."""
+"""Motion calibrated to Khepera Simulator 2.0: 5 mm per forward step, 0.2 rad per turn step, on every model."""
 
 import numpy as np
 import pytest
@@ -18,7 +18,7 @@ def _drive(world, action, steps=40, start=(500.0, 500.0, 0.3)):
         batch.apply(controller.wheel_speeds(np.array([action]), None))
         poses.append(batch.pose_array()[0])
         # the planar base has no height: it never leaves the plane
-        heights.append(batch.state[0, q + 2] * 1000 if world.robot_model == "wheeled" else 0.0)
+        heights.append(batch.state[0, q + 2] * 1000 if world.robot_model != "planar" else 0.0)
     return np.array(poses), np.array(heights), batch
 
 

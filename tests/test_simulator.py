@@ -94,7 +94,7 @@ def _lamp_jobs(world, rng, n):
 
 @pytest.mark.parametrize("arena,noise,model", [("paper", True, "wheeled"), ("paper", False, "wheeled"),
                                                ("ks-T", True, "wheeled"), ("paper", True, "planar"),
-                                               ("ks-T", True, "planar")])
+                                               ("ks-T", True, "planar"), ("ks-T", True, "upright")])
 def test_native_loop_is_the_numpy_loop(arena, noise, model, rng, monkeypatch):
     """The C loop and the numpy loop give the same outcomes and paths, bit for bit, on each model
     (the C loop casting its own rays where they can see something, the numpy loop reading
@@ -148,7 +148,7 @@ def test_a_cached_build_that_does_not_load_is_rebuilt(tmp_path, monkeypatch):
     assert path.read_bytes()[:4] == b"\x7fELF"
 
 
-@pytest.mark.parametrize("model", ["wheeled", "planar"])
+@pytest.mark.parametrize("model", ["wheeled", "upright", "planar"])
 def test_skipped_rays_read_what_cast_rays_read(model, rng):
     """The C loop leaves uncast the rays that cannot reach an obstacle within the IR range: the
     same paths as casting every ray, and as MuJoCo's own rangefinders, near and far from walls."""
