@@ -329,7 +329,7 @@ def main():
     p.add_argument("--steps", type=int, default=300, help="control steps per job")
     p.add_argument("--threads", type=int)
     p.add_argument("--repeats", type=int, default=3)
-    p.add_argument("--models", nargs="+", default=["wheeled", "planar"], choices=["wheeled", "planar"],
+    p.add_argument("--models", nargs="+", default=["wheeled", "planar"], choices=["wheeled", "upright", "planar"],
                    help="robot models to time (the first also gets the numpy and naive loops)")
     p.add_argument("--no-before", dest="before", action="store_false",
                    help="skip timing the loop as it was before issue 11 (MuJoCo's rangefinders, midphase, islands)")

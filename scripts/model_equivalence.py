@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""Do the two robot models evolve and test the same? Evidence for world.model: planar.
+"""Do two robot models evolve and test the same? Evidence for world.model: planar.
 
 For each method and seed, runs the same co-evolution config once on each robot model
-(world.model wheeled and planar), then tests each run's best controller on both models
+(world.model wheeled and planar, or the two given by --models), then tests each run's best
+controller on both models
 (the paper's success rate: 100 test start points x trials), and prints a table:
 
     python scripts/model_equivalence.py --methods 2 8 --seeds 0 1 2 \\
@@ -20,6 +21,8 @@ own test seed, so that its own model's rate is the one its success.json records)
 
     python scripts/model_equivalence.py --studies studies/paper studies/paper-planar --methods 1 2 \\
         --trials 10 --json docs/equivalence-paper.json
+    python scripts/model_equivalence.py --models wheeled upright --studies studies/paper studies/paper-upright \\
+        --methods 2 --trials 10
 """
 
 import argparse
@@ -35,7 +38,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from khepmj.cli import run  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 
-MODELS = ("wheeled", "planar")
+MODELS = ("wheeled", "planar")  # the two compared unless --models names others
 # two-sided 95 % Student t quantiles by degrees of freedom (1..30); beyond, the normal's
 T95 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145,
        2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048,
@@ -105,21 +108,21 @@ def test_on(genome, cfg, model: str, trials: int, threads: int | None, seed: int
                             simulator=sim)["success_rate"]
 
 
-def summarise(rows: list[dict]) -> dict:
+def summarise(rows: list[dict], models: tuple[str, str] = MODELS) -> dict:
     """Per method and training model: each test model's mean rate and 95 % interval; and the checks."""
     out = {}
     for method in sorted({r["method"] for r in rows}):
         mine = [r for r in rows if r["method"] == method]
         cell = {}
-        for trained in MODELS:
-            for tested in MODELS:
+        for trained in models:
+            for tested in models:
                 rates = [r[f"rate_on_{tested}"] for r in mine if r["trained_on"] == trained]
                 if rates:
                     cell[f"trained_{trained}_tested_{tested}"] = dict(zip(("mean", "low", "high"), interval95(rates)))
-        gaps = [abs(r["rate_on_wheeled"] - r["rate_on_planar"]) for r in mine]
+        gaps = [abs(r[f"rate_on_{models[0]}"] - r[f"rate_on_{models[1]}"]) for r in mine]
         cell["max_gap_points"] = 100 * max(gaps)
         cell["all_within_5_points"] = bool(max(gaps) <= 0.05)
-        own = [cell.get(f"trained_{m}_tested_{m}") for m in MODELS]
+        own = [cell.get(f"trained_{m}_tested_{m}") for m in models]
         if all(own):
             a, b = own
             cell["means_within_each_others_95_interval"] = bool(b["low"] <= a["mean"] <= b["high"]
@@ -128,7 +131,16 @@ def summarise(rows: list[dict]) -> dict:
     return out
 
 
-def main() -> int:
+def model_pair(names: list[str]) -> tuple[str, str]:
+    """--models: two different robot models (khepmj.world.ROBOT_MODELS)."""
+    from khepmj.world import ROBOT_MODELS
+
+    if len(names) != 2 or names[0] == names[1] or not set(names) <= set(ROBOT_MODELS):
+        raise KhepmjError(f"--models {' '.join(names)}: give two different robot models of {', '.join(ROBOT_MODELS)}")
+    return names[0], names[1]
+
+
+def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--methods", type=int, nargs="+", default=[2, 8])
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
@@ -138,33 +150,39 @@ def main() -> int:
     p.add_argument("--trials", type=int, default=2, help="trials per test start point (paper: 10)")
     p.add_argument("--threads", type=int)
     p.add_argument("--json", type=Path)
+    p.add_argument("--models", nargs="+", default=list(MODELS), metavar="MODEL",
+                   help="the two robot models compared (default: wheeled planar)")
     p.add_argument("--studies", type=Path, nargs="+", metavar="DIR",
                    help="test the best controllers of these studies' finished cells instead of evolving")
-    args = p.parse_args()
+    args = p.parse_args(argv)
+    models = model_pair(args.models)
     rows = []
-    print(f"{'method':>6} {'seed':>4} {'trained on':>10} {'train s':>8} {'on wheeled':>10} {'on planar':>10}",
-          flush=True)
+    print(f"{'method':>6} {'seed':>4} {'trained on':>10} {'train s':>8} "
+          + " ".join(f"{'on ' + m:>10}" for m in models), flush=True)
     for method, seed, trained, genome, cfg, test_seed, recorded in study_cells(args.studies or [], args.methods):
+        if trained not in models:
+            raise KhepmjError(f"method {method} seed {seed} was evolved on the {trained} model, not one of "
+                              f"--models {' '.join(models)}")
         row = {"method": method, "seed": seed, "trained_on": trained, "train_wall_s": None}
-        for tested in MODELS:
+        for tested in models:
             row[f"rate_on_{tested}"] = test_on(genome, cfg, tested, args.trials, args.threads, test_seed)
         if args.trials == 10 and abs(row[f"rate_on_{trained}"] - recorded) > 1e-9:
             raise KhepmjError(f"method {method} seed {seed}: tested again on {trained}, {row[f'rate_on_{trained}']}"
                               f" against its recorded {recorded}: the simulator changed since the study")
         rows.append(row)
-        print(f"{method:>6} {seed:>4} {trained:>10} {'':>8} {row['rate_on_wheeled']:>10.3f} "
-              f"{row['rate_on_planar']:>10.3f}", flush=True)
+        print(f"{method:>6} {seed:>4} {trained:>10} {'':>8} "
+              + " ".join(f"{row[f'rate_on_{m}']:>10.3f}" for m in models), flush=True)
     for method in [] if args.studies else args.methods:
         for seed in args.seeds:
-            for trained in MODELS:
+            for trained in models:
                 genome, wall, cfg = evolve(method, seed, trained, args.overrides, args.preset, args.threads)
                 row = {"method": method, "seed": seed, "trained_on": trained, "train_wall_s": wall}
-                for tested in MODELS:
+                for tested in models:
                     row[f"rate_on_{tested}"] = test_on(genome, cfg, tested, args.trials, args.threads)
                 rows.append(row)
-                print(f"{method:>6} {seed:>4} {trained:>10} {wall:>8.1f} {row['rate_on_wheeled']:>10.3f} "
-                      f"{row['rate_on_planar']:>10.3f}", flush=True)
-    summary = summarise(rows)
+                print(f"{method:>6} {seed:>4} {trained:>10} {wall:>8.1f} "
+                      + " ".join(f"{row[f'rate_on_{m}']:>10.3f}" for m in models), flush=True)
+    summary = summarise(rows, models)
     for method, cell in summary.items():
         print(f"method {method}: largest gap between the two models' rates of one controller "
               f"{cell['max_gap_points']:.1f} points")

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""How do the two robot models differ where a controller fails? The evidence behind docs/MODEL.md's
+"""How do the robot models differ where a controller fails? The evidence behind docs/MODEL.md's
 "Why the planar robot fails more".
 
 Three measurements, all noise-free so that only the physics differs:
@@ -11,8 +11,9 @@ Three measurements, all noise-free so that only the physics differs:
 2. **Backing into a wall.** A robot on arena/empty.xml backed for 100 steps into the +x wall from
    angles between its rear and the wall's normal: where its heading settles against the wall.
 3. **How it meets the wall.** The same backing, stepped in MuJoCo directly: the share of the steps
-   in which the chassis touches the wall, and for the wheeled robot the share of those in which a
-   wheel is off the floor, its largest pitch (the planar base cannot tip) and its wheels' median spin.
+   in which the chassis touches the wall, and for the robots on wheels the share of those in which a
+   wheel is off the floor, the largest pitch (the upright robot and the planar base cannot tip) and
+   the wheels' median spin.
    `--variant` repeats it, and a spin-up from rest, for the wheeled robot with some of its physical
    settings changed (VARIANTS): which of them makes it tip?
 
@@ -32,7 +33,7 @@ import numpy as np  # noqa: E402
 from khepmj.cli import run  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 
-MODELS = ("wheeled", "planar")
+MODELS = ("wheeled", "upright", "planar")
 PINNED_MM, PINNED_RAD = 0.5, 0.01
 NEAR_WALL_MM = 40.0
 BACK_ANGLES_DEG = (0, 1, 3, 10, 20, 30, 40)
@@ -204,7 +205,7 @@ def bouncing(model: str, changes: dict[str, float] | None = None) -> dict:
     m = world.model
     d = mujoco.MjData(m)
     chassis = m.geom(ROBOT_PREFIX + "chassis").id
-    names = WHEELS if model == "wheeled" else ()
+    names = WHEELS if model != "planar" else ()
     wheels = {m.geom(ROBOT_PREFIX + n).id for n in names}
     wheel_dofs = [m.joint(ROBOT_PREFIX + n).dofadr[0] for n in names]
     speed = WHEEL_SPEED_RAD_S * (changes or {}).get("wheel_speed", 1.0)
@@ -230,7 +231,7 @@ def bouncing(model: str, changes: dict[str, float] | None = None) -> dict:
                 spin.append(float(np.abs(d.qvel[wheel_dofs]).mean()) if wheel_dofs else 0.0)
             heading = world.poses(d.qpos[None])[2][0]
             offsets.append(-float(np.degrees((heading % (2 * np.pi)) - np.pi)))
-            if model == "wheeled":
+            if model == "wheeled":  # the others have no pitch joint
                 w, x, y, z = d.qpos[q + 3:q + 7]
                 pitch = max(pitch, abs(float(np.degrees(np.arcsin(np.clip(2 * (w * y - z * x), -1, 1))))))
         rows["wall_share"].append(round(at_wall / BACK_STEPS, 2))

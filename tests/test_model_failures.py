@@ -130,3 +130,13 @@ def test_the_hop_goes_with_how_fast_the_robot_meets_the_wall_not_with_its_caster
         row = model_failures.bouncing("wheeled", change)
         assert all(w > 0.85 for a, w in zip(angles, row["wheel_off_share"]) if a >= 3), (change, row)
         assert all(p > 3.0 for a, p in zip(angles, row["max_pitch_deg"]) if a >= 3), (change, row)
+
+
+def test_held_upright_the_wheeled_robot_cannot_tip_and_backed_in_slightly_off_square_it_stays_off():
+    # world.model=upright: no pitch from any angle; from 1 and 3 degrees it settles short of the
+    # perpendicular, as the planar base does, where the free wheeled robot swings past it
+    upright, wheeled = model_failures.bouncing("upright"), model_failures.backing("wheeled")
+    assert max(upright["max_pitch_deg"]) == 0.0 and min(upright["wall_share"]) > 0.5, upright
+    settles = dict(zip(model_failures.BACK_ANGLES_DEG, model_failures.backing("upright")))
+    assert all(0.0 < settles[a] < a for a in (1, 3)), settles
+    assert all(w < 0.0 for a, w in zip(model_failures.BACK_ANGLES_DEG, wheeled) if a in (1, 3)), wheeled
