@@ -10,7 +10,8 @@ arenas: []
 
 world:
   model: wheeled             # not in the paper: 'planar' slides the same chassis and sensors on x, y, yaw
-                             # joints instead of wheels, 2.5x cheaper to simulate (docs/MODEL.md)
+                             # joints instead of wheels, 2.5x cheaper to simulate; 'upright' is the
+                             # wheeled robot unable to pitch or roll (docs/MODEL.md)
 
 evaluation:
   max_steps: 2000            # "the robot stops when the number of moves reaches 2,000"
