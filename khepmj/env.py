@@ -46,7 +46,7 @@ Random = int | np.random.RandomState | np.random.Generator | None
 class KheperaEnv(dm_env.Environment):
     """One Khepera in `arena` (a path, a name in arena/, or a World), as a dm_env.Environment.
 
-    model: the robot model when arena is not a World ('wheeled' or 'planar', as world.model).
+    model: the robot model when arena is not a World ('wheeled', 'upright' or 'planar', as world.model).
 
     start: (x mm, y mm, heading rad) for every episode, or None to draw each start
     uniformly from free space (heading uniform) with `random`. random: an int seed, a

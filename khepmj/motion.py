@@ -39,6 +39,9 @@ FORWARD, BACK, TURN_RIGHT, TURN_LEFT = 0, 1, 2, 3
 ACTION_NAMES = ("forward", "back", "turn right", "turn left")
 ACTION_WHEELS = ((1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0))
 
+# the robot models driven by their wheels' motors on a floor (the free one, and the one held upright)
+WHEELED_MODELS = ("wheeled", "upright")
+
 # the planar base's wheel ground speed at the wheels' full speed: no wheel, no slip
 PLANAR_SPEED_M_S = FORWARD_MM_PER_STEP / 1000.0 / CONTROL_PERIOD_S
 
@@ -50,7 +53,7 @@ def motor_map(model: str) -> np.ndarray:
     velocity at the wheel's contact point; full speed covers FORWARD_MM_PER_STEP, and opposite
     speeds turn 2 * FORWARD_MM_PER_STEP / WHEEL_BASE_MM per step), and 0 sideways.
     """
-    if model in ("wheeled", "upright"):
+    if model in WHEELED_MODELS:
         return np.eye(2)
     k = PLANAR_SPEED_M_S / WHEEL_SPEED_RAD_S
     return np.array([[k, 0.0], [0.0, k], [0.0, 0.0]])

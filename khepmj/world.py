@@ -23,7 +23,6 @@ ROBOT_XML = ROOT / "models" / "khepera.xml"
 # or roll, so it cannot tip at a wall, docs/MODEL.md); and a planar base with the same chassis
 # and sensors that MuJoCo steps about 2.5x cheaper
 ROBOT_MODELS = {"wheeled": ROBOT_XML, "upright": ROBOT_XML, "planar": ROOT / "models" / "khepera-planar.xml"}
-WHEELED_MODELS = ("wheeled", "upright")  # driven by their wheels' motors on a floor with gravity
 # each model's joints that place the robot (the first ones of its frame), and so its pose in qpos
 BASE_JOINTS = {"wheeled": (mujoco.mjtJoint.mjJNT_FREE,),  # x y z qw qx qy qz
                "upright": (mujoco.mjtJoint.mjJNT_SLIDE,) * 3 + (mujoco.mjtJoint.mjJNT_HINGE,),  # x y z yaw
@@ -122,7 +121,7 @@ class World:
         m = self.model
         chassis = m.body(ROBOT_PREFIX + "chassis").id
         # the wheeled robots' attachment frame holds their base joints; the planar chassis its own
-        frame = int(m.body_parentid[chassis]) if self.robot_model in WHEELED_MODELS else chassis
+        frame = int(m.body_parentid[chassis]) if self.robot_model in motion.WHEELED_MODELS else chassis
         kinds = BASE_JOINTS[self.robot_model]
         self._robot_bodies = {b for b in range(m.nbody) if _root_is(m, b, frame)}
         self.chassis_body = chassis
@@ -166,7 +165,7 @@ class World:
         velocities, the differential drive's (khepmj.motion.motor_map). The C loop computes
         the same products (closed_loop.c, motor_command).
         """
-        if self.robot_model in WHEELED_MODELS:
+        if self.robot_model in motion.WHEELED_MODELS:
             return wheel_speeds
         k = self.motor_map
         return wheel_speeds[:, 0:1] * k[None, :, 0] + wheel_speeds[:, 1:2] * k[None, :, 1]

@@ -39,7 +39,8 @@ def main(argv=None):
     p.add_argument("--policy", default="mlp17", help=f"one of {', '.join(POLICY_NAMES)}")
     p.add_argument("--seed", default="0", help="seed of PPO and of the episodes")
     p.add_argument("--arena", default="paper")
-    p.add_argument("--model", default="planar", help="robot model, wheeled or planar (the paper study's: planar)")
+    p.add_argument("--model", default="planar",
+                   help="robot model, wheeled, upright or planar (the paper study's: planar)")
     p.add_argument("--reward", default="shaped", help="fitness (at the last step) or shaped (khepmj.env)")
     p.add_argument("--envs", default="32", help="robots stepped in lockstep")
     p.add_argument("--rollout-steps", default="512", help="steps per robot between PPO updates (PPO's n_steps)")
@@ -55,8 +56,8 @@ def main(argv=None):
     trials, max_steps = _count(args.trials, "--trials"), _count(args.max_steps, "--max-steps")
     if args.policy not in POLICY_NAMES:
         raise KhepmjError(f"--policy {args.policy!r}: not one of {', '.join(POLICY_NAMES)}")
-    if args.model not in ("wheeled", "planar"):
-        raise KhepmjError(f"--model {args.model!r}: not one of wheeled, planar")
+    if args.model not in ("wheeled", "upright", "planar"):
+        raise KhepmjError(f"--model {args.model!r}: not one of wheeled, upright, planar")
     if args.reward not in ("fitness", "shaped"):
         raise KhepmjError(f"--reward {args.reward!r}: not one of fitness, shaped")
     if points > budget:
