@@ -45,12 +45,12 @@ OBSTACLE_RGBA = (0.55, 0.40, 0.28, 1.0)
 DEFAULT_GEOM_RGBA = (0.5, 0.5, 0.5, 1.0)  # MuJoCo's, for a geom without rgba or material
 # the robot's geoms that only pictures need: the native loop's model goes without them
 VISUAL_ONLY = {"wheeled": ("heading_mark", "wheel_left_visual", "wheel_right_visual"),
-               "upright": ("heading_mark", "wheel_left_visual", "wheel_right_visual"),
                "planar": ("chassis_visual", "heading_mark", "caster_front", "caster_back", "wheel_left_visual",
                           "wheel_right_visual")}
 # what each model's actuators are, in the order both closed loops write ctrl
-MOTORS = {"wheeled": ("motor_left", "motor_right"), "upright": ("motor_left", "motor_right"),
-          "planar": ("left", "right", "lateral")}
+MOTORS = {"wheeled": ("motor_left", "motor_right"), "planar": ("left", "right", "lateral")}
+# the upright robot is the wheeled one on other joints: the same geoms and motors
+VISUAL_ONLY["upright"], MOTORS["upright"] = VISUAL_ONLY["wheeled"], MOTORS["wheeled"]
 # Exact speed-ups (the same trajectories bit for bit, tests/test_simulator.py): no BVH midphase
 # (a handful of primitive geoms) and no island discovery (one robot is one island).
 SPEED_FLAGS = int(mujoco.mjtDisableBit.mjDSBL_MIDPHASE) | int(mujoco.mjtDisableBit.mjDSBL_ISLAND)

@@ -196,7 +196,7 @@ def bouncing(model: str, changes: dict[str, float] | None = None) -> dict:
     steps. `changes` (VARIANTS) alter the wheeled model."""
     import mujoco
 
-    from khepmj.motion import WHEEL_SPEED_RAD_S
+    from khepmj.motion import WHEEL_SPEED_RAD_S, WHEELED_MODELS
     from khepmj.world import ROBOT_PREFIX, World
 
     if changes and model != "wheeled":
@@ -205,7 +205,7 @@ def bouncing(model: str, changes: dict[str, float] | None = None) -> dict:
     m = world.model
     d = mujoco.MjData(m)
     chassis = m.geom(ROBOT_PREFIX + "chassis").id
-    names = WHEELS if model != "planar" else ()
+    names = WHEELS if model in WHEELED_MODELS else ()
     wheels = {m.geom(ROBOT_PREFIX + n).id for n in names}
     wheel_dofs = [m.joint(ROBOT_PREFIX + n).dofadr[0] for n in names]
     speed = WHEEL_SPEED_RAD_S * (changes or {}).get("wheel_speed", 1.0)
