@@ -2,7 +2,7 @@
 """How do the robot models differ where a controller fails? The evidence behind docs/MODEL.md's
 "Why the planar robot fails more".
 
-Three measurements, all noise-free so that only the physics differs:
+Six measurements, all but the fourth noise-free so that only the physics differs:
 
 1. **Pinned.** Each best controller of a study's cells of one method, tested from the paper's 100
    start points on each robot model (one trial, motor and sensor noise off): the success rate, and
@@ -16,6 +16,15 @@ Three measurements, all noise-free so that only the physics differs:
    the wheels' median spin.
    `--variant` repeats it, and a spin-up from rest, for the wheeled robot with some of its physical
    settings changed (VARIANTS): which of them makes it tip?
+4. **Stuck, with noise.** Each best controller from the 100 start points on each robot with the
+   test's motor and sensor noise on (`--trials`, default 3): the share of episodes that reach the
+   light, that end stuck (their last STUCK_STEPS steps within STUCK_MM and STUCK_RAD: noise that
+   cannot free the robot), and that fail otherwise; and for the stuck ones, the centre's clearance
+   to the nearest face and the heading's angle to that face's normal at the end.
+5. **Where paths part.** With the noise off, per episode of measurement 1: do two models' paths of
+   one controller first part (PART_MM) in free space or by a face, and does the outcome differ?
+6. **Free space.** On the open floor, noise off: the robot's body-frame step (mm) and turn (rad) in
+   the first steps after each change of action, from the first action's steady state.
 
     python scripts/model_failures.py studies/paper --method 2 --json docs/model-failures.json
     python scripts/model_failures.py --variant motor_limit=0.0015 --variant chassis_height_mm=6.5,wall_friction=0
@@ -38,6 +47,12 @@ PINNED_MM, PINNED_RAD = 0.5, 0.01
 NEAR_WALL_MM = 40.0
 BACK_ANGLES_DEG = (0, 1, 3, 10, 20, 30, 40)
 BACK_STEPS = 100
+STUCK_STEPS, STUCK_MM, STUCK_RAD = 300, 5.0, 0.1
+PAIRS = (("wheeled", "upright"), ("wheeled", "planar"), ("upright", "planar"))
+# two paths have parted once PART_MM apart; a robot touches a face within TOUCH_MM of its centre (the
+# chassis' 27.5 mm and 2.5 mm of play)
+PART_MM, TOUCH_MM, PART_LOOKBACK = 5.0, 30.0, 20
+AFTER_CHANGE_STEPS = 8  # steps recorded after a change of action (free space)
 WHEELS = ("wheel_left", "wheel_right")  # the wheeled robot's wheel bodies, joints and geoms, in actuator order
 # the wheeled model's settings a --variant may change: (what it is and the values accepted, the lowest
 # value, whether the lowest itself is accepted, the highest accepted, the model's own value)
@@ -74,11 +89,15 @@ def parse(argv=None):
     p.add_argument("--variant", action="append", default=[], metavar="KEY=VALUE[,KEY=VALUE]",
                    help="also probe the wheeled robot with these settings changed (repeatable; keys: "
                         + ", ".join(VARIANTS) + ")")
+    p.add_argument("--trials", type=int, default=3,
+                   help="trials from each start point of the stuck measurement, with noise (default 3)")
     p.add_argument("--json", type=Path, help="write the figures to this file")
     args = p.parse_args(argv)
     if args.study is None and not args.variant:
         raise KhepmjError("give a study folder, --variant, or both")
     args.variant = [variant(text) for text in args.variant]
+    if args.trials < 1:
+        raise KhepmjError(f"--trials {args.trials}: give 1 or more")
     return args
 
 
@@ -170,6 +189,93 @@ def pinned(world, outcomes) -> dict:
     return {"success_rate": float(outcomes.reached.mean()), "failures": int(len(fails)),
             "pinned_share": float(np.mean(still)) if still else 0.0,
             "near_wall_share": float(np.mean(near)) if near else 0.0}
+
+
+def parting(world, first, second) -> dict:
+    """Episode by episode (the same start and noise), where two models' paths of one controller first lie
+    more than PART_MM apart: in free space, or after the first robot came within TOUCH_MM of a face in the
+    last PART_LOOKBACK steps; and in how many episodes one reaches the light and the other does not."""
+    free = near = never = 0
+    for a, b in zip(first.trajectories, second.trajectories):
+        n = min(len(a), len(b))
+        apart = np.nonzero(np.hypot(a[:n, 0] - b[:n, 0], a[:n, 1] - b[:n, 1]) > PART_MM)[0]
+        if not len(apart):
+            never += 1
+            continue
+        k = int(apart[0])
+        lately = a[max(0, k - PART_LOOKBACK):k + 1]
+        if (world.clearance_mm(lately[:, 0], lately[:, 1]) < TOUCH_MM).any():
+            near += 1
+        else:
+            free += 1
+    return {"episodes": len(first.reached), "in_free_space": free, "near_a_face": near, "never": never,
+            "outcome_differs": int((first.reached != second.reached).sum())}
+
+
+def stuck(world, outcomes) -> dict:
+    """Episodes reached, stuck at the end (the last STUCK_STEPS steps within STUCK_MM and STUCK_RAD),
+    or failed otherwise; and per stuck episode the centre's clearance (mm) to the nearest face and the
+    heading's angle (degrees, 0: the rear square on it, 180: the front) to that face's outward normal."""
+    reached = int(outcomes.reached.sum())
+    poses = []
+    for i in np.nonzero(~outcomes.reached)[0]:
+        tail = outcomes.trajectories[i][-STUCK_STEPS:]
+        x, y, heading = tail[-1]
+        if (np.hypot(tail[:, 0] - x, tail[:, 1] - y).max() < STUCK_MM
+                and np.ptp(np.unwrap(tail[:, 2])) < STUCK_RAD):
+            e = 1.0  # the clearance's gradient points away from the nearest face
+            c = world.clearance_mm(np.array([x, x + e, x - e, x, x]), np.array([y, y, y, y + e, y - e]))
+            away = np.arctan2(c[3] - c[4], c[1] - c[2])
+            poses.append([round(float(c[0]), 2),
+                          round(abs(float(np.degrees((heading - away + np.pi) % (2 * np.pi) - np.pi))), 2)])
+    n = len(outcomes.reached)
+    return {"episodes": n, "reached": reached, "stuck": len(poses), "other_failures": n - reached - len(poses),
+            "stuck_poses": poses}
+
+
+def transitions(model: str, before: int = 20) -> dict:
+    """Open floor, noise off: from `before` steps of one action, the body-frame step (mm) and turn (rad)
+    of each of the first AFTER_CHANGE_STEPS steps of another, keyed "first>second" by action name."""
+    import mujoco
+
+    from khepmj import motion
+    from khepmj.world import World
+
+    world = World("empty", model=model)
+    m = world.model
+    d = mujoco.MjData(m)
+    out = {}
+    for a, b in ((a, b) for a in range(4) for b in range(4) if a != b):
+        mujoco.mj_resetData(m, d)
+        q = world.base_qpos
+        d.qpos[q:q + world.pose_nq] = world.pose_qpos(500.0, 500.0, 0.0)
+        steps = []
+        for k in range(before + AFTER_CHANGE_STEPS):
+            action = a if k < before else b
+            x0, y0, h0 = (v[0] for v in world.poses(d.qpos[None]))
+            drive(world, d, world.motor_ctrl(np.array([motion.ACTION_WHEELS[action]]) * motion.WHEEL_SPEED_RAD_S)[0])
+            x1, y1, h1 = (v[0] for v in world.poses(d.qpos[None]))
+            if k >= before:
+                steps.append([round(float((x1 - x0) * np.cos(h0) + (y1 - y0) * np.sin(h0)), 3),
+                              round(float((h1 - h0 + np.pi) % (2 * np.pi) - np.pi), 4)])
+        out[f"{motion.ACTION_NAMES[a]}>{motion.ACTION_NAMES[b]}"] = steps
+    return out
+
+
+def transition_gaps(models=MODELS) -> dict:
+    """Per model, its steps after each change of action and its largest gap to each other model's step
+    (mm) and turn (rad) over all of them."""
+    steps = {m: transitions(m) for m in models}
+    keys = list(steps[models[0]])
+    out = {}
+    for model in models:
+        out[model] = {"after_change": steps[model]}
+        for other in models:
+            if other != model:
+                diff = np.abs(np.array([steps[model][k] for k in keys]) - np.array([steps[other][k] for k in keys]))
+                out[model][f"gap_to_{other}"] = {"step_mm": round(float(diff[..., 0].max()), 3),
+                                                 "turn_rad": round(float(diff[..., 1].max()), 4)}
+    return out
 
 
 def backing(model: str) -> list[float]:
@@ -306,17 +412,24 @@ def main(argv=None):
     for cell in cells:
         with np.load(cell, allow_pickle=False) as a:
             genome = a["genome"]
-        row = {"cell": cell.parent.name}
+        row, outs = {"cell": cell.parent.name}, {}
         for m, sim in sims.items():
-            out = sim.evaluate(genome[None], test_jobs(worlds[m], 1, 0, goal_radius_mm=sim.goal_radius_mm),
-                               trajectory=True)
-            row[m] = pinned(worlds[m], out)
+            outs[m] = sim.evaluate(genome[None], test_jobs(worlds[m], 1, 0, goal_radius_mm=sim.goal_radius_mm),
+                                   trajectory=True)
+            row[m] = pinned(worlds[m], outs[m])
+        row["parting"] = {f"{a}-{b}": parting(worlds[a], outs[a], outs[b]) for a, b in PAIRS}
         rows.append(row)
         print(f"{row['cell']}: " + "  ".join(
             f"{m} {row[m]['success_rate']:.2f} (failures pinned {row[m]['pinned_share']:.2f}, near a wall "
             f"{row[m]['near_wall_share']:.2f})" for m in MODELS), flush=True)
     summary = {m: {k: float(np.median([r[m][k] for r in rows])) for k in ("success_rate", "pinned_share",
                                                                           "near_wall_share")} for m in MODELS}
+    parted = {pair: {k: sum(r["parting"][pair][k] for r in rows) for k in rows[0]["parting"][pair]}
+              for pair in rows[0]["parting"]}
+    for pair, t in parted.items():
+        print(f"{pair}, noise off, of {t['episodes']} episodes: paths part in free space in {t['in_free_space']}, "
+              f"near a face in {t['near_a_face']}, never in {t['never']}; the outcome differs in "
+              f"{t['outcome_differs']}")
     back = {m: backing(m) for m in MODELS}
     bounce = {m: bouncing(m) for m in MODELS}
     print("median over cells: " + "  ".join(
@@ -324,14 +437,54 @@ def main(argv=None):
         f"{summary[m]['near_wall_share']:.2f}" for m in MODELS))
     for m in MODELS:
         print_bouncing(f"backed into a wall from {list(BACK_ANGLES_DEG)} deg, {m} settles at {back[m]} deg", bounce[m])
+    for sim in sims.values():
+        sim.close()
+    noisy = stuck_rows(cells, worlds, args.trials)
+    free = transition_gaps()
+    print("free space, the largest gap between two models' step and turn after a change of action: " + "  ".join(
+        f"{a}-{b} {free[a][f'gap_to_{b}']['step_mm']} mm, {free[a][f'gap_to_{b}']['turn_rad']} rad"
+        for a, b in PAIRS))
     changed = variants(args.variant)
     if args.json:
         args.json.write_text(json.dumps({"study": str(args.study), "method": args.method, "arena": args.arena,
                                          "noise": False, "trials": 1, "cells": rows, "median": summary,
                                          "back_angles_deg": list(BACK_ANGLES_DEG), "backed_settles_deg": back,
-                                         "backed_contact": bounce, "variants": changed},
+                                         "backed_contact": bounce, "parting": parted, "stuck_with_noise": noisy,
+                                         "free_space": free, "variants": changed},
                                         indent=1) + "\n")
     return 0
+
+
+def stuck_rows(cells, worlds, trials: int) -> dict:
+    """The stuck measurement (noise on, `trials` from each start point) of each cell on each model."""
+    from khepmj.protocol import test_jobs
+    from khepmj.simulator import BatchSimulator
+
+    rows, total = [], {m: {"episodes": 0, "reached": 0, "stuck": 0, "other_failures": 0} for m in MODELS}
+    for cell in cells:
+        with np.load(cell, allow_pickle=False) as a:
+            genome = a["genome"]
+        row = {"cell": cell.parent.name}
+        for m, world in worlds.items():
+            with BatchSimulator(world, noise=True) as sim:
+                out = sim.evaluate(genome[None], test_jobs(world, trials, 0, goal_radius_mm=sim.goal_radius_mm),
+                                   trajectory=True)
+            row[m] = stuck(world, out)
+            for k in total[m]:
+                total[m][k] += row[m][k]
+        rows.append(row)
+        print(f"{row['cell']}, with noise: " + "  ".join(
+            f"{m} reached {row[m]['reached'] / row[m]['episodes']:.2f}, stuck "
+            f"{row[m]['stuck'] / row[m]['episodes']:.2f}" for m in MODELS), flush=True)
+    poses = {m: [p for r in rows for p in r[m]["stuck_poses"]] for m in MODELS}
+    for m in MODELS:
+        t = total[m]
+        where = (f"; at {min(c for c, _ in poses[m])}-{max(c for c, _ in poses[m])} mm from a face, within "
+                 f"{max(min(a, 180 - a) for _, a in poses[m])} deg of square") if poses[m] else ""
+        print(f"{m}, with noise, of {t['episodes']} episodes: reached {t['reached'] / t['episodes']:.3f}, stuck "
+              f"{t['stuck'] / t['episodes']:.3f}, other failures {t['other_failures'] / t['episodes']:.3f}{where}")
+    return {"noise": True, "trials": trials, "stuck_steps": STUCK_STEPS, "stuck_mm": STUCK_MM,
+            "stuck_rad": STUCK_RAD, "cells": rows, "total": total}
 
 
 if __name__ == "__main__":

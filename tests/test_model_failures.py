@@ -140,3 +140,64 @@ def test_held_upright_the_wheeled_robot_cannot_tip_and_backed_in_slightly_off_sq
     settles = dict(zip(model_failures.BACK_ANGLES_DEG, model_failures.backing("upright")))
     assert all(0.0 < settles[a] < a for a in (1, 3)), settles
     assert all(w < 0.0 for a, w in zip(model_failures.BACK_ANGLES_DEG, wheeled) if a in (1, 3)), wheeled
+
+
+def test_in_free_space_the_planar_base_steps_as_the_upright_robot_after_every_change_of_action():
+    # noise off, open floor: within 0.2 mm and 0.006 rad a step for the 8 steps after each of the 12 changes
+    gaps = model_failures.transition_gaps()
+    assert len(gaps["planar"]["after_change"]) == 12
+    assert all(len(steps) == model_failures.AFTER_CHANGE_STEPS for steps in gaps["planar"]["after_change"].values())
+    close = gaps["planar"]["gap_to_upright"]
+    assert close["step_mm"] < 0.2 and close["turn_rad"] < 0.006, close
+    # from full speed forward, "back" brakes it: each step shorter than the one before, none turning
+    steps = gaps["planar"]["after_change"]["forward>back"]
+    assert all(b[0] < a[0] for a, b in zip(steps, steps[1:])) and all(turn == 0 for _, turn in steps), steps
+
+
+def test_an_episode_that_ends_without_moving_is_stuck_and_its_pose_is_read_against_the_nearest_face():
+    from khepmj.jobs import Outcomes
+    from khepmj.world import World
+
+    world = World("empty")
+    n = model_failures.STUCK_STEPS + 50
+    at_wall = np.tile([1000.0 - 28.5, 500.0, 0.0], (n, 1))  # square on the east wall, facing it
+    at_wall[:50, 0] -= np.linspace(40, 0, 50)  # it drove there, then stopped
+    backed = np.tile([500.0, 28.5, np.pi / 2 + 0.01], (n, 1))  # its rear 0.6 degrees off square on the south wall
+    wandering = np.column_stack([500 + 50 * np.cos(np.arange(n) / 20), 500 + 50 * np.sin(np.arange(n) / 20),
+                                 np.arange(n) / 20])
+    turning = np.tile([500.0, 500.0, 0.0], (n, 1))
+    turning[:, 2] = np.arange(n) * 0.2  # on the spot, never still
+    out = Outcomes(final_distance_mm=np.zeros(5), steps=np.full(5, n),
+                   reached=np.array([True, False, False, False, False]),
+                   trajectories=[wandering, at_wall, backed, wandering, turning])
+    row = model_failures.stuck(world, out)
+    assert (row["episodes"], row["reached"], row["stuck"], row["other_failures"]) == (5, 1, 2, 2)
+    (c1, a1), (c2, a2) = row["stuck_poses"]
+    assert c1 == pytest.approx(28.5, abs=0.01) and a1 == pytest.approx(180.0, abs=0.01)
+    assert c2 == pytest.approx(28.5, abs=0.01) and a2 == pytest.approx(np.degrees(0.01), abs=0.01)
+
+
+def test_bad_trials_are_refused_in_one_line(tmp_path):
+    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "model_failures.py"), str(tmp_path), "--trials", "0"],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2 and r.stderr.strip().splitlines() == ["error: --trials 0: give 1 or more"]
+
+
+def test_paths_that_part_are_told_apart_by_where_they_part():
+    from khepmj.jobs import Outcomes
+    from khepmj.world import World
+
+    world = World("empty")
+    n = 60
+    line = np.column_stack([np.linspace(200, 500, n), np.full(n, 500.0), np.zeros(n)])  # across the open floor
+    veer = line.copy()
+    veer[30:, 1] += np.arange(n - 30)  # parts from it 6 steps after step 30, far from any face
+    wall = np.column_stack([np.minimum(900 + 2 * np.arange(n), 971.5), np.full(n, 500.0), np.zeros(n)])
+    slid = wall.copy()  # the same up to the east wall (touching from step 36), then it slides along it
+    slid[-5:, 1] += 10
+    first = Outcomes(final_distance_mm=np.zeros(3), steps=np.full(3, n), reached=np.array([True, False, True]),
+                     trajectories=[line, wall, line])
+    second = Outcomes(final_distance_mm=np.zeros(3), steps=np.full(3, n), reached=np.array([False, False, True]),
+                      trajectories=[veer, slid, line.copy()])
+    assert model_failures.parting(world, first, second) == {"episodes": 3, "in_free_space": 1, "near_a_face": 1,
+                                                            "never": 1, "outcome_differs": 1}
