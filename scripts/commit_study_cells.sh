@@ -6,7 +6,7 @@
 #   bash scripts/commit_study_cells.sh ["commit message"]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-for s in studies/paper studies/paper-planar studies/paper-upright studies/open; do
+for s in studies/paper studies/paper-planar studies/paper-upright studies/open studies/open-planar; do
   [ -d "$s" ] || continue
   # the reports first, from this checkout's code (a study started on older code writes its own older
   # form); then exactly the cells they count, so that a cell finishing meanwhile waits for the next commit

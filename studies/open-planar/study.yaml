@@ -1,0 +1,22 @@
+# a khepmj study (docs/STUDY.md): `python scripts/study.py --out <this folder>` resumes it,
+# --methods/--seeds grow it, --report <this folder> rewrites its report
+methods:
+- 2
+seeds:
+- 0
+- 1
+- 2
+- 3
+- 4
+- 5
+- 6
+- 7
+- 8
+- 9
+arena: arena/open.xml
+preset: null
+generations: null
+set:
+  world.model: planar
+test_trials: 10
+test_seed: 0
