@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """How do the robot models differ where a controller fails? The evidence behind docs/MODEL.md's
-"Why the planar robot fails more".
+"Why the planar robot fails more" and "Where the planar base loses".
 
 Six measurements, all but the fourth noise-free so that only the physics differs:
 
@@ -17,7 +17,7 @@ Six measurements, all but the fourth noise-free so that only the physics differs
    `--variant` repeats it, and a spin-up from rest, for the wheeled robot with some of its physical
    settings changed (VARIANTS): which of them makes it tip?
 4. **Stuck, with noise.** Each best controller from the 100 start points on each robot with the
-   test's motor and sensor noise on (`--trials`, default 3): the share of episodes that reach the
+   test's motor and sensor noise on (`--trials`, default 3, test seed 0): the share of episodes that reach the
    light, that end stuck (their last STUCK_STEPS steps within STUCK_MM and STUCK_RAD: noise that
    cannot free the robot), and that fail otherwise; and for the stuck ones, the centre's clearance
    to the nearest face and the heading's angle to that face's normal at the end.
@@ -215,7 +215,8 @@ def parting(world, first, second) -> dict:
 def stuck(world, outcomes) -> dict:
     """Episodes reached, stuck at the end (the last STUCK_STEPS steps within STUCK_MM and STUCK_RAD),
     or failed otherwise; and per stuck episode the centre's clearance (mm) to the nearest face and the
-    heading's angle (degrees, 0: the rear square on it, 180: the front) to that face's outward normal."""
+    heading's angle (degrees, 0: the rear square on it, 180: the front) to that face's outward normal, and
+    where it stands (x, y mm)."""
     reached = int(outcomes.reached.sum())
     poses = []
     for i in np.nonzero(~outcomes.reached)[0]:
@@ -227,7 +228,8 @@ def stuck(world, outcomes) -> dict:
             c = world.clearance_mm(np.array([x, x + e, x - e, x, x]), np.array([y, y, y, y + e, y - e]))
             away = np.arctan2(c[3] - c[4], c[1] - c[2])
             poses.append([round(float(c[0]), 2),
-                          round(abs(float(np.degrees((heading - away + np.pi) % (2 * np.pi) - np.pi))), 2)])
+                          round(abs(float(np.degrees((heading - away + np.pi) % (2 * np.pi) - np.pi))), 2),
+                          round(float(x), 1), round(float(y), 1)])
     n = len(outcomes.reached)
     return {"episodes": n, "reached": reached, "stuck": len(poses), "other_failures": n - reached - len(poses),
             "stuck_poses": poses}
@@ -479,8 +481,9 @@ def stuck_rows(cells, worlds, trials: int) -> dict:
     poses = {m: [p for r in rows for p in r[m]["stuck_poses"]] for m in MODELS}
     for m in MODELS:
         t = total[m]
-        where = (f"; at {min(c for c, _ in poses[m])}-{max(c for c, _ in poses[m])} mm from a face, within "
-                 f"{max(min(a, 180 - a) for _, a in poses[m])} deg of square") if poses[m] else ""
+        square = np.mean([min(p[1], 180 - p[1]) < 1 for p in poses[m]]) if poses[m] else 0.0
+        where = (f"; at {min(p[0] for p in poses[m])}-{max(p[0] for p in poses[m])} mm from a face, "
+                 f"{square:.2f} of them within 1 deg of square to it") if poses[m] else ""
         print(f"{m}, with noise, of {t['episodes']} episodes: reached {t['reached'] / t['episodes']:.3f}, stuck "
               f"{t['stuck'] / t['episodes']:.3f}, other failures {t['other_failures'] / t['episodes']:.3f}{where}")
     return {"noise": True, "trials": trials, "stuck_steps": STUCK_STEPS, "stuck_mm": STUCK_MM,

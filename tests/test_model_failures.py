@@ -172,7 +172,8 @@ def test_an_episode_that_ends_without_moving_is_stuck_and_its_pose_is_read_again
                    trajectories=[wandering, at_wall, backed, wandering, turning])
     row = model_failures.stuck(world, out)
     assert (row["episodes"], row["reached"], row["stuck"], row["other_failures"]) == (5, 1, 2, 2)
-    (c1, a1), (c2, a2) = row["stuck_poses"]
+    (c1, a1, x1, y1), (c2, a2, x2, y2) = row["stuck_poses"]
+    assert (x1, y1, x2, y2) == (971.5, 500.0, 500.0, 28.5)
     assert c1 == pytest.approx(28.5, abs=0.01) and a1 == pytest.approx(180.0, abs=0.01)
     assert c2 == pytest.approx(28.5, abs=0.01) and a2 == pytest.approx(np.degrees(0.01), abs=0.01)
 
