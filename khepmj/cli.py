@@ -23,3 +23,24 @@ def run(main) -> None:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         sys.exit(0)
     sys.exit(code or 0)
+
+
+def settings(text: str, table: dict, flags=(), option: str = "--variant") -> dict[str, float]:
+    """`KEY=VALUE[,KEY=VALUE]` as {key: value}. Each key is one of `table`'s, whose entry is (what it is
+    and the values accepted, the lowest value, whether the lowest itself is accepted, the highest
+    accepted, ...); a key in `flags` takes 0 or 1 only."""
+    out = {}
+    for item in text.split(","):
+        key, sep, value = item.partition("=")
+        if key not in table or not sep:
+            raise KhepmjError(f"{option} {text}: {item!r} is not KEY=VALUE with KEY one of {', '.join(table)}")
+        try:
+            number = float(value)
+        except ValueError:
+            raise KhepmjError(f"{option} {text}: {key} must be a number, got {value!r}") from None
+        what, low, low_ok, high = table[key][:4]
+        in_range = (number > low or (low_ok and number == low)) and number <= high
+        if not in_range or (key in flags and number not in (0, 1)):
+            raise KhepmjError(f"{option} {text}: {key} = {value}: {what}")
+        out[key] = number
+    return out

@@ -39,7 +39,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
 
-from khepmj.cli import run  # noqa: E402
+from khepmj.cli import run, settings  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 
 MODELS = ("wheeled", "upright", "planar")
@@ -95,28 +95,10 @@ def parse(argv=None):
     args = p.parse_args(argv)
     if args.study is None and not args.variant:
         raise KhepmjError("give a study folder, --variant, or both")
-    args.variant = [variant(text) for text in args.variant]
+    args.variant = [settings(text, VARIANTS, flags=("motor_reaction",)) for text in args.variant]
     if args.trials < 1:
         raise KhepmjError(f"--trials {args.trials}: give 1 or more")
     return args
-
-
-def variant(text: str) -> dict[str, float]:
-    """`KEY=VALUE[,KEY=VALUE]` as {key: value}, each key one of VARIANTS and its value in range."""
-    out = {}
-    for item in text.split(","):
-        key, sep, value = item.partition("=")
-        if key not in VARIANTS or not sep:
-            raise KhepmjError(f"--variant {text}: {item!r} is not KEY=VALUE with KEY one of {', '.join(VARIANTS)}")
-        try:
-            out[key] = float(value)
-        except ValueError:
-            raise KhepmjError(f"--variant {text}: {key} must be a number, got {value!r}") from None
-        what, low, low_ok, high, _ = VARIANTS[key]
-        in_range = (out[key] > low or (low_ok and out[key] == low)) and out[key] <= high
-        if not in_range or (key == "motor_reaction" and out[key] not in (0, 1)):
-            raise KhepmjError(f"--variant {text}: {key} = {value}: {what}")
-    return out
 
 
 def wheeled_world(changes: dict[str, float] | None = None):

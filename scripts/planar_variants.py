@@ -22,7 +22,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
 
-from khepmj.cli import run  # noqa: E402
+from khepmj.cli import run, settings  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 
 INF = float("inf")
@@ -57,28 +57,10 @@ def parse(argv=None):
                    help="a planar base with these settings changed (repeatable; keys: " + ", ".join(SETTINGS) + ")")
     p.add_argument("--json", type=Path, help="write the figures to this file")
     args = p.parse_args(argv)
-    args.variant = [variant(text) for text in args.variant]
+    args.variant = [settings(text, SETTINGS, FLAGS) for text in args.variant]
     if args.trials < 1:
         raise KhepmjError(f"--trials {args.trials}: give 1 or more")
     return args
-
-
-def variant(text: str) -> dict[str, float]:
-    """`KEY=VALUE[,KEY=VALUE]` as {key: value}, each key one of SETTINGS and its value in range."""
-    out = {}
-    for item in text.split(","):
-        key, sep, value = item.partition("=")
-        if key not in SETTINGS or not sep:
-            raise KhepmjError(f"--variant {text}: {item!r} is not KEY=VALUE with KEY one of {', '.join(SETTINGS)}")
-        try:
-            number = float(value)
-        except ValueError:
-            raise KhepmjError(f"--variant {text}: {key} must be a number, got {value!r}") from None
-        what, low, low_ok, high, _ = SETTINGS[key]
-        if not (number > low or (low_ok and number == low)) or number > high or (key in FLAGS and number not in (0, 1)):
-            raise KhepmjError(f"--variant {text}: {key} = {value}: {what}")
-        out[key] = number
-    return out
 
 
 def planar_xml(changes: dict[str, float]) -> str:
