@@ -2,6 +2,7 @@
 # --methods/--seeds grow it, --report <this folder> rewrites its report
 methods:
 - 2
+- 8
 seeds:
 - 0
 - 1
