@@ -3,7 +3,7 @@
 
 Each best controller of a study's cells of one method is tested (the paper's success rate: the 100
 start points x --trials, with the test's noise, seed 0) on the planar base as it is and on the planar
-base with some of its settings changed (SETTINGS, one --variant each). A variant that moved the planar
+base with some of its settings changed (SETTINGS; one planar base per --variant). A variant that moved the planar
 rates of controllers evolved on wheels up to their wheeled rates would be the lead for a next planar
 model; the free-space response of each variant is printed beside it (the first steps from rest).
 
