@@ -13,6 +13,7 @@ from pathlib import Path
 
 import yaml
 
+from khepmj import motion
 from khepmj.errors import KhepmjError
 
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
@@ -28,7 +29,7 @@ class World:
     # the robot model (khepmj.world.ROBOT_MODELS): the wheeled Khepera, the same held upright (it
     # cannot tip), or a planar base with the same chassis and sensors (docs/MODEL.md; about 2.5x
     # cheaper to simulate)
-    model: str = field(default="wheeled", metadata={"choices": ("wheeled", "upright", "planar")})
+    model: str = field(default="wheeled", metadata={"choices": motion.ROBOT_MODEL_NAMES})
 
 
 @dataclass

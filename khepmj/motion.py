@@ -39,7 +39,9 @@ FORWARD, BACK, TURN_RIGHT, TURN_LEFT = 0, 1, 2, 3
 ACTION_NAMES = ("forward", "back", "turn right", "turn left")
 ACTION_WHEELS = ((1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0))
 
-# the robot models driven by their wheels' motors on a floor (the free one, and the one held upright)
+# the robot models a run can choose (config key world.model; khepmj.world.ROBOT_MODELS has their files),
+# and those of them driven by their wheels' motors on a floor (the free one, and the one held upright)
+ROBOT_MODEL_NAMES = ("wheeled", "upright", "planar")
 WHEELED_MODELS = ("wheeled", "upright")
 
 # the planar base's wheel ground speed at the wheels' full speed: no wheel, no slip

@@ -22,7 +22,8 @@ ROBOT_XML = ROOT / "models" / "khepera.xml"
 # robot held upright (slide x, y, z and a yaw hinge in place of the free joint: it cannot pitch
 # or roll, so it cannot tip at a wall, docs/MODEL.md); and a planar base with the same chassis
 # and sensors that MuJoCo steps about 2.5x cheaper
-ROBOT_MODELS = {"wheeled": ROBOT_XML, "upright": ROBOT_XML, "planar": ROOT / "models" / "khepera-planar.xml"}
+ROBOT_MODELS = {name: ROBOT_XML if name in motion.WHEELED_MODELS else ROOT / "models" / "khepera-planar.xml"
+                for name in motion.ROBOT_MODEL_NAMES}
 # each model's joints that place the robot (the first ones of its frame), and so its pose in qpos
 BASE_JOINTS = {"wheeled": (mujoco.mjtJoint.mjJNT_FREE,),  # x y z qw qx qy qz
                "upright": (mujoco.mjtJoint.mjJNT_SLIDE,) * 3 + (mujoco.mjtJoint.mjJNT_HINGE,),  # x y z yaw

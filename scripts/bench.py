@@ -18,6 +18,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import numpy as np  # noqa: E402
 
 from khepmj.cli import run  # noqa: E402
+from khepmj.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
 
 def _jobs(world, n, seed=0):
@@ -329,7 +330,7 @@ def main():
     p.add_argument("--steps", type=int, default=300, help="control steps per job")
     p.add_argument("--threads", type=int)
     p.add_argument("--repeats", type=int, default=3)
-    p.add_argument("--models", nargs="+", default=["wheeled", "planar"], choices=["wheeled", "upright", "planar"],
+    p.add_argument("--models", nargs="+", default=["wheeled", "planar"], choices=ROBOT_MODEL_NAMES,
                    help="robot models to time (the first also gets the numpy and naive loops)")
     p.add_argument("--no-before", dest="before", action="store_false",
                    help="skip timing the loop as it was before issue 11 (MuJoCo's rangefinders, midphase, islands)")

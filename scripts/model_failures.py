@@ -41,8 +41,9 @@ import numpy as np  # noqa: E402
 
 from khepmj.cli import run, settings  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
+from khepmj.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
-MODELS = ("wheeled", "upright", "planar")
+MODELS = ROBOT_MODEL_NAMES
 PINNED_MM, PINNED_RAD = 0.5, 0.01
 NEAR_WALL_MM = 40.0
 BACK_ANGLES_DEG = (0, 1, 3, 10, 20, 30, 40)
@@ -385,18 +386,12 @@ def main(argv=None):
     from khepmj.simulator import BatchSimulator
     from khepmj.world import World
 
-    cells = sorted(args.study.glob(f"m{args.method}-s*/best.npz"), key=lambda p: int(p.parent.name.split("-s")[1]))
-    cells = [c for c in cells if (c.parent / "success.json").is_file()]
-    if not cells:
-        raise KhepmjError(f"{args.study}: no finished cells of method {args.method} (m{args.method}-sK with "
-                          "best.npz and success.json)")
+    cells = best_controllers(args.study, args.method)
     worlds = {m: World(args.arena, model=m) for m in MODELS}
     sims = {m: BatchSimulator(w, threads=1, noise=False) for m, w in worlds.items()}
     rows = []
-    for cell in cells:
-        with np.load(cell, allow_pickle=False) as a:
-            genome = a["genome"]
-        row, outs = {"cell": cell.parent.name}, {}
+    for name, genome in cells:
+        row, outs = {"cell": name}, {}
         for m, sim in sims.items():
             outs[m] = sim.evaluate(genome[None], test_jobs(worlds[m], 1, 0, goal_radius_mm=sim.goal_radius_mm),
                                    trajectory=True)
@@ -439,16 +434,29 @@ def main(argv=None):
     return 0
 
 
+def best_controllers(study: Path, method: int) -> list:
+    """(cell name, best genome) of each finished cell of `method` in a study folder, by seed."""
+    from khepmj.study_folder import finished_cells
+
+    cells = []
+    for m, _, path in finished_cells(study):
+        if m == method:
+            with np.load(path / "best.npz", allow_pickle=False) as a:
+                cells.append((path.name, a["genome"]))
+    if not cells:
+        raise KhepmjError(f"{study}: no finished cells of method {method} (m{method}-sK with best.npz and "
+                          "success.json)")
+    return cells
+
+
 def stuck_rows(cells, worlds, trials: int) -> dict:
-    """The stuck measurement (noise on, `trials` from each start point) of each cell on each model."""
+    """The stuck measurement (noise on, `trials` from each start point) of each (name, genome) on each model."""
     from khepmj.protocol import test_jobs
     from khepmj.simulator import BatchSimulator
 
     rows, total = [], {m: {"episodes": 0, "reached": 0, "stuck": 0, "other_failures": 0} for m in MODELS}
-    for cell in cells:
-        with np.load(cell, allow_pickle=False) as a:
-            genome = a["genome"]
-        row = {"cell": cell.parent.name}
+    for name, genome in cells:
+        row = {"cell": name}
         for m, world in worlds.items():
             with BatchSimulator(world, noise=True) as sim:
                 out = sim.evaluate(genome[None], test_jobs(world, trials, 0, goal_radius_mm=sim.goal_radius_mm),

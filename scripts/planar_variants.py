@@ -21,6 +21,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
+from model_failures import best_controllers  # noqa: E402  # scripts/model_failures.py, beside this one
 
 from khepmj.cli import run, settings  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
@@ -158,15 +159,8 @@ def main(argv=None):
     args = parse(argv)
     from khepmj.world import World
 
-    cells = sorted(args.study.glob(f"m{args.method}-s*/best.npz"), key=lambda p: int(p.parent.name.split("-s")[1]))
-    cells = [c for c in cells if (c.parent / "success.json").is_file()]
-    if not cells:
-        raise KhepmjError(f"{args.study}: no finished cells of method {args.method} (m{args.method}-sK with "
-                          "best.npz and success.json)")
-    genomes = []
-    for cell in cells:
-        with np.load(cell, allow_pickle=False) as a:
-            genomes.append(a["genome"])
+    cells = best_controllers(args.study, args.method)
+    genomes = [genome for _, genome in cells]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for changes in [{}, *args.variant]:
@@ -180,7 +174,7 @@ def main(argv=None):
     if args.json:
         args.json.write_text(json.dumps({"study": str(args.study), "method": args.method, "arena": args.arena,
                                          "trials": args.trials, "noise": True, "test_seed": 0,
-                                         "cells": [c.parent.name for c in cells], "variants": rows}, indent=1) + "\n")
+                                         "cells": [name for name, _ in cells], "variants": rows}, indent=1) + "\n")
     return 0
 
 

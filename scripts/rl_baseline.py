@@ -17,6 +17,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from khepmj.cli import run  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
+from khepmj.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
 POLICY_NAMES = ("mlp17", "64x64")  # khepmj.rl.POLICIES, named here so --help needs no torch
 
@@ -56,8 +57,8 @@ def main(argv=None):
     trials, max_steps = _count(args.trials, "--trials"), _count(args.max_steps, "--max-steps")
     if args.policy not in POLICY_NAMES:
         raise KhepmjError(f"--policy {args.policy!r}: not one of {', '.join(POLICY_NAMES)}")
-    if args.model not in ("wheeled", "upright", "planar"):
-        raise KhepmjError(f"--model {args.model!r}: not one of wheeled, upright, planar")
+    if args.model not in ROBOT_MODEL_NAMES:
+        raise KhepmjError(f"--model {args.model!r}: not one of {', '.join(ROBOT_MODEL_NAMES)}")
     if args.reward not in ("fitness", "shaped"):
         raise KhepmjError(f"--reward {args.reward!r}: not one of fitness, shaped")
     if points > budget:
