@@ -22,6 +22,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from khepmj.cli import run  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
+from khepmj.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
 
 def main(argv=None):
@@ -30,7 +31,7 @@ def main(argv=None):
     p.add_argument("--marks", nargs="*", default=["5M", "20M"], help="environment-step marks to score the best at")
     p.add_argument("--trials", type=int, default=10)
     p.add_argument("--threads", type=int)
-    p.add_argument("--model", choices=["wheeled", "planar"], help="robot model (default: the config's world.model)")
+    p.add_argument("--model", choices=ROBOT_MODEL_NAMES, help="robot model (default: the config's world.model)")
     p.add_argument("--generations", type=int, help="replay this many (default: the config's, or until the marks)")
     p.add_argument("--json", type=Path)
     args = p.parse_args(argv)

@@ -17,6 +17,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from khepmj.cli import run  # noqa: E402
+from khepmj.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
 
 def main(argv=None):
@@ -29,7 +30,7 @@ def main(argv=None):
     p.add_argument("--lamps", type=int, help="test N lamp positions spread over free space (the arena's own first)")
     p.add_argument("--png", type=Path, help="also draw the test over the arena here (one file per arena when several: "
                    "NAME-ARENA.png)")
-    p.add_argument("--model", choices=["wheeled", "planar"], help="robot model (default: the run's world.model)")
+    p.add_argument("--model", choices=ROBOT_MODEL_NAMES, help="robot model (default: the run's world.model)")
     p.add_argument("--seed", type=int, default=0, help="noise seed of the test")
     p.add_argument("--threads", type=int)
     p.add_argument("--backend", choices=["local", "ray"], default="local")

@@ -20,6 +20,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from khepmj.cli import run  # noqa: E402
+from khepmj.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
 
 def parse_args(argv=None):
@@ -35,7 +36,7 @@ def parse_args(argv=None):
     p.add_argument("--seed", type=int, default=0, help="noise seed of the test; the training episodes' seeds "
                    "derive from it")
     p.add_argument("--arena", help="arena file or name (default: the run's)")
-    p.add_argument("--model", choices=["wheeled", "planar"], help="robot model (default: the run's world.model)")
+    p.add_argument("--model", choices=ROBOT_MODEL_NAMES, help="robot model (default: the run's world.model)")
     p.add_argument("--threads", type=int, default=1, help="cores for the MLP's test (the tree runs on one)")
     return p.parse_args(argv)
 

@@ -42,6 +42,7 @@ from khepmj import cli, render  # noqa: E402
 from khepmj.controller import check_genomes  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 from khepmj.fitness import MAX_STEPS  # noqa: E402
+from khepmj.motion import ROBOT_MODEL_NAMES  # noqa: E402
 from khepmj.simulator import BatchSimulator  # noqa: E402
 from khepmj.tree import is_tree_file  # noqa: E402
 from khepmj.tree import load as load_tree  # noqa: E402
@@ -54,7 +55,7 @@ def parse_args(argv=None) -> argparse.Namespace:
     p.add_argument("--out", help="video file: .mp4 (H.264) or .gif")
     p.add_argument("--grid-png", help="picture of the 100-start success test: .png")
     p.add_argument("--arena", help="arena file or name (default: the run's, else paper)")
-    p.add_argument("--model", choices=["wheeled", "planar"], help="robot model (default: the run's world.model)")
+    p.add_argument("--model", choices=ROBOT_MODEL_NAMES, help="robot model (default: the run's world.model)")
     p.add_argument("--starts", action="append",
                    help=f"a number N of spread test points (default {render.DEFAULT_STARTS}), or "
                         "x,y,heading triples in mm, mm, rad; repeat or separate with ';'")
