@@ -2,7 +2,7 @@
 """How do the robot models differ where a controller fails? The evidence behind docs/MODEL.md's
 "Why the planar robot fails more" and "Where the planar base loses".
 
-Six measurements, all but the fourth noise-free so that only the physics differs:
+Seven measurements, all but the fourth and seventh noise-free so that only the physics differs:
 
 1. **Pinned.** Each best controller of a study's cells of one method, tested from the paper's 100
    start points on each robot model (one trial, motor and sensor noise off): the success rate, and
@@ -25,6 +25,12 @@ Six measurements, all but the fourth noise-free so that only the physics differs
    one controller first part (PART_MM) in free space or by a face, and does the outcome differ?
 6. **Free space.** On the open floor, noise off: the robot's body-frame step (mm) and turn (rad) in
    the first steps after each change of action, from the first action's steady state.
+7. **Into a stall point at an angle.** The STALL_POINTS places where most of the planar base's stuck
+   episodes of measurement 4 end: each best controller started APPROACH_MM out from each along its
+   face's normal, headed square to the face (the end it was stuck with toward it) and APPROACH_DEG off
+   square, APPROACH_TRIALS noise seeds each, on every robot: the share of episodes that end stuck
+   (their last APPROACH_STUCK_STEPS steps). Which robots stall when they meet the face a few degrees
+   off square, and which only when they meet it exactly square?
 
     python scripts/model_failures.py studies/paper --method 2 --json docs/model-failures.json
     python scripts/model_failures.py --variant motor_limit=0.0015 --variant chassis_height_mm=6.5,wall_friction=0
@@ -50,6 +56,9 @@ BACK_ANGLES_DEG = (0, 1, 3, 10, 20, 30, 40)
 BACK_STEPS = 100
 STUCK_STEPS, STUCK_MM, STUCK_RAD = 300, 5.0, 0.1
 PAIRS = (("wheeled", "upright"), ("wheeled", "planar"), ("upright", "planar"))
+STALL_POINTS, STALL_CELL_MM = 3, 10.0  # measurement 7: stuck places pooled on a 10 mm grid
+APPROACH_MM, APPROACH_STEPS, APPROACH_STUCK_STEPS, APPROACH_TRIALS = 40.0, 400, 200, 10
+APPROACH_DEG = (-20, -10, -5, -2, 0, 2, 5, 10, 20)
 # two paths have parted once PART_MM apart; a robot touches a face within TOUCH_MM of its centre (the
 # chassis' 27.5 mm and 2.5 mm of play)
 PART_MM, TOUCH_MM, PART_LOOKBACK = 5.0, 30.0, 20
@@ -195,6 +204,27 @@ def parting(world, first, second) -> dict:
             "outcome_differs": int((first.reached != second.reached).sum())}
 
 
+def tail_motion(path, steps: int) -> tuple[float, float]:
+    """Over a path's last `steps` steps: the farthest the robot stood from where it ends (mm), and the
+    range its heading swept (rad)."""
+    tail = path[-steps:]
+    return (float(np.hypot(tail[:, 0] - tail[-1, 0], tail[:, 1] - tail[-1, 1]).max()),
+            float(np.ptp(np.unwrap(tail[:, 2]))))
+
+
+def ends_stuck(path, steps: int = STUCK_STEPS) -> bool:
+    """Whether a path's last `steps` steps stay within STUCK_MM and STUCK_RAD of where it ends."""
+    moved, turned = tail_motion(path, steps)
+    return len(path) > steps and moved < STUCK_MM and turned < STUCK_RAD
+
+
+def face_normal(world, x: float, y: float) -> tuple[float, float]:
+    """The clearance (mm) at (x, y) and the direction (rad) away from the nearest face: its gradient."""
+    e = 1.0
+    c = world.clearance_mm(np.array([x, x + e, x - e, x, x]), np.array([y, y, y, y + e, y - e]))
+    return float(c[0]), float(np.arctan2(c[3] - c[4], c[1] - c[2]))
+
+
 def stuck(world, outcomes) -> dict:
     """Episodes reached, stuck at the end (the last STUCK_STEPS steps within STUCK_MM and STUCK_RAD),
     or failed otherwise; and per stuck episode the centre's clearance (mm) to the nearest face and the
@@ -203,14 +233,11 @@ def stuck(world, outcomes) -> dict:
     reached = int(outcomes.reached.sum())
     poses = []
     for i in np.nonzero(~outcomes.reached)[0]:
-        tail = outcomes.trajectories[i][-STUCK_STEPS:]
-        x, y, heading = tail[-1]
-        if (np.hypot(tail[:, 0] - x, tail[:, 1] - y).max() < STUCK_MM
-                and np.ptp(np.unwrap(tail[:, 2])) < STUCK_RAD):
-            e = 1.0  # the clearance's gradient points away from the nearest face
-            c = world.clearance_mm(np.array([x, x + e, x - e, x, x]), np.array([y, y, y, y + e, y - e]))
-            away = np.arctan2(c[3] - c[4], c[1] - c[2])
-            poses.append([round(float(c[0]), 2),
+        path = outcomes.trajectories[i]
+        x, y, heading = path[-1]
+        if ends_stuck(path):
+            c, away = face_normal(world, x, y)
+            poses.append([round(float(c), 2),
                           round(abs(float(np.degrees((heading - away + np.pi) % (2 * np.pi) - np.pi))), 2),
                           round(float(x), 1), round(float(y), 1)])
     n = len(outcomes.reached)
@@ -419,6 +446,8 @@ def main(argv=None):
     for sim in sims.values():
         sim.close()
     noisy = stuck_rows(cells, worlds, args.trials)
+    points = stall_points(worlds["planar"], [p for r in noisy["cells"] for p in r["planar"]["stuck_poses"]])
+    into = approaches(cells, worlds, points)
     free = transition_gaps()
     print("free space, the largest gap between two models' step and turn after a change of action: " + "  ".join(
         f"{a}-{b} {free[a][f'gap_to_{b}']['step_mm']} mm, {free[a][f'gap_to_{b}']['turn_rad']} rad"
@@ -429,7 +458,8 @@ def main(argv=None):
                                          "noise": False, "trials": 1, "cells": rows, "median": summary,
                                          "back_angles_deg": list(BACK_ANGLES_DEG), "backed_settles_deg": back,
                                          "backed_contact": bounce, "parting": parted, "stuck_with_noise": noisy,
-                                         "free_space": free, "variants": changed},
+                                         "free_space": free, "into_stall_points": into,
+                                         "variants": changed},
                                         indent=1) + "\n")
     return 0
 
@@ -447,6 +477,69 @@ def best_controllers(study: Path, method: int) -> list:
         raise KhepmjError(f"{study}: no finished cells of method {method} (m{method}-sK with best.npz and "
                           "success.json)")
     return cells
+
+
+def stall_points(world, poses, k: int = STALL_POINTS) -> list[list[float]]:
+    """The k places where most of `poses` (stuck poses as `stuck` gives them) end, pooled on a STALL_CELL_MM
+    grid, most first: [x, y, heading] each, the median place of its cell and the heading square to the nearest
+    face with the robot's rear on it (if most of the cell's episodes stuck rear on) or its front."""
+    cells: dict[tuple, list] = {}
+    for _, angle, x, y in poses:
+        cells.setdefault((round(x / STALL_CELL_MM), round(y / STALL_CELL_MM)), []).append((x, y, angle < 90))
+    points = []
+    for members in sorted(cells.values(), key=len, reverse=True)[:k]:
+        x, y = (float(np.median([m[i] for m in members])) for i in (0, 1))
+        _, away = face_normal(world, x, y)
+        rear = sum(m[2] for m in members) * 2 >= len(members)
+        heading = away if rear else (away + 2 * np.pi) % (2 * np.pi) - np.pi  # the front on it: turned round
+        points.append([round(x, 1), round(y, 1), round(float(heading), 4)])
+    return points
+
+
+def approaches(cells, worlds, points, trials: int = APPROACH_TRIALS) -> dict:
+    """Each (name, genome) started APPROACH_MM out from each stall point ([x, y, heading] square to its face)
+    along the face's normal, APPROACH_DEG off that heading, `trials` noise seeds (1, 2, ...) each, on each
+    robot: the share of its episodes that end stuck (the last APPROACH_STUCK_STEPS of APPROACH_STEPS), by angle,
+    and over those met off square that fail, the median reach and heading sweep of their last steps (tail_motion).
+    A point whose start is not free (khepmj.world.START_CLEARANCE_MM from every face) is left out."""
+    from khepmj.simulator import BatchSimulator, Jobs
+
+    world = next(iter(worlds.values()))  # one arena: the robots differ, the faces do not
+    angles = np.radians(APPROACH_DEG)
+    starts, kept = [], []  # starts: (x, y, heading, angle index), `trials` of each
+    for x, y, heading in points:
+        _, away = face_normal(world, x, y)
+        sx, sy = x + APPROACH_MM * np.cos(away), y + APPROACH_MM * np.sin(away)
+        if world.is_free(np.array([sx]), np.array([sy]))[0]:
+            kept.append([x, y, heading])
+            starts += [(sx, sy, heading + a, i) for i, a in enumerate(angles) for _ in range(trials)]
+    result = {"points": kept, "approach_mm": APPROACH_MM, "steps": APPROACH_STEPS,
+              "stuck_steps": APPROACH_STUCK_STEPS, "trials": trials, "angles_deg": list(APPROACH_DEG),
+              "stuck_share": {}}
+    if not starts:
+        return result
+    x, y, h, which = (np.array(c) for c in zip(*starts))
+    seeds = np.tile(np.arange(1, trials + 1), len(starts) // trials)
+    for m, w in worlds.items():
+        stalled = np.zeros((len(cells), len(angles)))
+        tails = []  # (mm, rad) of each episode met off square that did not reach the lamp
+        with BatchSimulator(w, noise=True, max_steps=APPROACH_STEPS) as sim:
+            for c, (_, genome) in enumerate(cells):
+                out = sim.evaluate(genome[None], Jobs.make(0, x, y, h, seeds), trajectory=True)
+                for j, path in enumerate(out.trajectories):
+                    stalled[c, which[j]] += not out.reached[j] and ends_stuck(path, APPROACH_STUCK_STEPS)
+                    if not out.reached[j] and APPROACH_DEG[which[j]] != 0:
+                        tails.append(tail_motion(path, APPROACH_STUCK_STEPS))
+        stalled /= len(kept) * trials
+        mm, rad = np.median(tails, axis=0) if tails else (0.0, 0.0)
+        share = result["stuck_share"][m] = {"by_angle": [round(float(v), 4) for v in stalled.mean(axis=0)],
+                                            "all": round(float(stalled.mean()), 4),
+                                            "off_square_failed_tail_mm": round(float(mm), 2),
+                                            "off_square_failed_tail_deg": round(float(np.degrees(rad)), 2)}
+        print(f"into {len(kept)} stall point{'s' * (len(kept) != 1)} from {list(APPROACH_DEG)} deg off square, {m} ends stuck in "
+              f"{share['all']:.3f}: by angle {share['by_angle']}; met off square and failed, its last "
+              f"{APPROACH_STUCK_STEPS} steps span a median {mm:.1f} mm and {np.degrees(rad):.1f} deg", flush=True)
+    return result
 
 
 def stuck_rows(cells, worlds, trials: int) -> dict:

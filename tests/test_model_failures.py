@@ -202,3 +202,48 @@ def test_paths_that_part_are_told_apart_by_where_they_part():
                       trajectories=[veer, slid, line.copy()])
     assert model_failures.parting(world, first, second) == {"episodes": 3, "in_free_space": 1, "near_a_face": 1,
                                                             "never": 1, "outcome_differs": 1}
+
+
+def test_stuck_places_are_pooled_and_read_as_square_to_their_face():
+    from khepmj.world import World
+
+    world = World("empty")
+    # three episodes stuck with the rear on the east wall near y 500 (one 5 mm off), one front on at the north wall
+    poses = [[28.5, 1.0, 971.5, 500.0], [28.5, 0.5, 971.5, 503.0], [28.5, 2.0, 971.0, 498.0],
+             [28.5, 179.0, 300.0, 971.5]]
+    first, second = model_failures.stall_points(world, poses, k=2)
+    assert first == [971.5, 500.0, pytest.approx(np.pi, abs=1e-3)]  # rear on the wall: it faces west
+    assert second == [300.0, 971.5, pytest.approx(np.pi / 2, abs=1e-3)]  # front on: it faces north
+
+
+def test_backing_for_ever_into_a_wall_only_the_wheeled_robot_keeps_moving_unless_it_meets_it_square():
+    from khepmj.world import World
+
+    worlds = {m: World("empty", model=m) for m in model_failures.MODELS}
+    backer = np.zeros(323)  # both outputs at 0.5, neither high: "back" on every step
+    # the second point's start, 40 mm out from the east wall, would be 33 mm from the south one: left out
+    into = model_failures.approaches([("zeros", backer)], worlds, [[971.5, 500.0, np.pi], [971.5, 33.0, np.pi]],
+                                     trials=2)
+    assert into["points"] == [[971.5, 500.0, np.pi]]
+    for m in ("upright", "planar"):  # they come to rest against it from every angle
+        assert into["stuck_share"][m]["by_angle"] == [1.0] * len(model_failures.APPROACH_DEG), (m, into)
+    # the wheeled robot rocks and creeps along it, except when it meets it exactly square
+    wheeled, planar = into["stuck_share"]["wheeled"], into["stuck_share"]["planar"]
+    assert wheeled["by_angle"] == [float(a == 0) for a in model_failures.APPROACH_DEG], into
+    assert wheeled["off_square_failed_tail_deg"] > 5.0 and planar["off_square_failed_tail_mm"] < 1.0, into
+
+
+def test_the_wheeled_robot_stalls_at_the_door_only_when_it_meets_a_face_exactly_square():
+    # the recorded method-2 controllers (studies/paper), into the door's faces where the planar base stalls
+    from khepmj.world import World
+
+    cells = model_failures.best_controllers(ROOT / "studies" / "paper", 2)
+    worlds = {m: World("paper", model=m) for m in model_failures.MODELS}
+    points = [[581.5, 822.5, np.pi], [632.1, 733.5, np.pi / 2]]  # rear on the two jambs' faces
+    share = model_failures.approaches(cells, worlds, points, trials=3)["stuck_share"]
+    square = model_failures.APPROACH_DEG.index(0)
+    off = [i for i, a in enumerate(model_failures.APPROACH_DEG) if a != 0]
+    assert max(share["wheeled"]["by_angle"][i] for i in off) == 0.0, share
+    assert share["wheeled"]["by_angle"][square] > 0.0, share
+    for m in ("upright", "planar"):  # they cannot tip: they stall from a few degrees off too
+        assert sum(share[m]["by_angle"][i] for i in off) > 0.2, share
