@@ -2,7 +2,7 @@
 """How do the robot models differ where a controller fails? The evidence behind docs/MODEL.md's
 "Why the planar robot fails more" and "Where the planar base loses".
 
-Seven measurements, all but the fourth and seventh noise-free so that only the physics differs:
+Eight measurements, all but the fourth and seventh noise-free so that only the physics differs:
 
 1. **Pinned.** Each best controller of a study's cells of one method, tested from the paper's 100
    start points on each robot model (one trial, motor and sensor noise off): the success rate, and
@@ -31,6 +31,9 @@ Seven measurements, all but the fourth and seventh noise-free so that only the p
    square, APPROACH_TRIALS noise seeds each, on every robot: the share of episodes that end stuck
    (their last APPROACH_STUCK_STEPS steps). Which robots stall when they meet the face a few degrees
    off square, and which only when they meet it exactly square?
+8. **Turning off a wall.** Noise off, on arena/empty.xml: the turn (rad) of each of the first
+   TURN_STEPS steps of "turn left", after PRESS_STEPS steps driving square into a wall, and from rest
+   on the open floor. Does a robot pressed into a wall turn off it as it turns in the open?
 
     python scripts/model_failures.py studies/paper --method 2 --json docs/model-failures.json
     python scripts/model_failures.py --variant motor_limit=0.0015 --variant chassis_height_mm=6.5,wall_friction=0
@@ -59,6 +62,7 @@ PAIRS = (("wheeled", "upright"), ("wheeled", "planar"), ("upright", "planar"))
 STALL_POINTS, STALL_CELL_MM = 3, 10.0  # measurement 7: stuck places pooled on a 10 mm grid
 APPROACH_MM, APPROACH_STEPS, APPROACH_STUCK_STEPS, APPROACH_TRIALS = 40.0, 400, 200, 10
 APPROACH_DEG = (-20, -10, -5, -2, 0, 2, 5, 10, 20)
+PRESS_STEPS, TURN_STEPS = 40, 16  # measurement 8
 # two paths have parted once PART_MM apart; a robot touches a face within TOUCH_MM of its centre (the
 # chassis' 27.5 mm and 2.5 mm of play)
 PART_MM, TOUCH_MM, PART_LOOKBACK = 5.0, 30.0, 20
@@ -243,6 +247,34 @@ def stuck(world, outcomes) -> dict:
     n = len(outcomes.reached)
     return {"episodes": n, "reached": reached, "stuck": len(poses), "other_failures": n - reached - len(poses),
             "stuck_poses": poses}
+
+
+def turn_off_wall(model: str) -> dict:
+    """Noise off, arena/empty.xml: the turn (rad) of each of the first TURN_STEPS steps of "turn left" after
+    PRESS_STEPS steps driving forward square into the east wall (from 60 mm off it), and from rest in the
+    middle of the floor."""
+    import mujoco
+
+    from khepmj import motion
+    from khepmj.world import World
+
+    world = World("empty", model=model)
+    m = world.model
+    d = mujoco.MjData(m)
+    out = {}
+    for key, x, press in (("after_pressing", 1000.0 - 60.0, PRESS_STEPS), ("from_rest", 500.0, 0)):
+        mujoco.mj_resetData(m, d)
+        q = world.base_qpos
+        d.qpos[q:q + world.pose_nq] = world.pose_qpos(x, 500.0, 0.0)
+        turns = []
+        for k in range(press + TURN_STEPS):
+            action = motion.FORWARD if k < press else motion.TURN_LEFT
+            h0 = world.poses(d.qpos[None])[2][0]
+            drive(world, d, world.motor_ctrl(np.array([motion.ACTION_WHEELS[action]]) * motion.WHEEL_SPEED_RAD_S)[0])
+            if k >= press:
+                turns.append(round(float((world.poses(d.qpos[None])[2][0] - h0 + np.pi) % (2 * np.pi) - np.pi), 4))
+        out[key] = turns
+    return out
 
 
 def transitions(model: str, before: int = 20) -> dict:
@@ -449,6 +481,10 @@ def main(argv=None):
     points = stall_points(worlds["planar"], [p for r in noisy["cells"] for p in r["planar"]["stuck_poses"]])
     into = approaches(cells, worlds, points)
     free = transition_gaps()
+    turning = {m: turn_off_wall(m) for m in MODELS}
+    for m, t in turning.items():
+        print(f"{m} turning left, rad a step: after {PRESS_STEPS} steps pressed into a wall {t['after_pressing']}, "
+              f"from rest {t['from_rest']}")
     print("free space, the largest gap between two models' step and turn after a change of action: " + "  ".join(
         f"{a}-{b} {free[a][f'gap_to_{b}']['step_mm']} mm, {free[a][f'gap_to_{b}']['turn_rad']} rad"
         for a, b in PAIRS))
@@ -458,7 +494,7 @@ def main(argv=None):
                                          "noise": False, "trials": 1, "cells": rows, "median": summary,
                                          "back_angles_deg": list(BACK_ANGLES_DEG), "backed_settles_deg": back,
                                          "backed_contact": bounce, "parting": parted, "stuck_with_noise": noisy,
-                                         "free_space": free, "into_stall_points": into,
+                                         "free_space": free, "into_stall_points": into, "turn_off_wall": turning,
                                          "variants": changed},
                                         indent=1) + "\n")
     return 0

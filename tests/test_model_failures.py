@@ -247,3 +247,11 @@ def test_the_wheeled_robot_stalls_at_the_door_only_when_it_meets_a_face_exactly_
     assert share["wheeled"]["by_angle"][square] > 0.0, share
     for m in ("upright", "planar"):  # they cannot tip: they stall from a few degrees off too
         assert sum(share[m]["by_angle"][i] for i in off) > 0.2, share
+
+
+def test_pressed_into_a_wall_the_robots_on_wheels_turn_off_it_slowly_the_planar_base_at_once():
+    turns = {m: model_failures.turn_off_wall(m) for m in model_failures.MODELS}
+    share = {m: sum(t["after_pressing"]) / sum(t["from_rest"]) for m, t in turns.items()}
+    assert share["planar"] > 0.9 and share["wheeled"] < 0.7 and share["upright"] < 0.7, share
+    # and neither robot on wheels turns at all in the turn's first two steps
+    assert all(t == 0.0 for m in ("wheeled", "upright") for t in turns[m]["after_pressing"][:2]), turns
