@@ -572,9 +572,10 @@ def approaches(cells, worlds, points, trials: int = APPROACH_TRIALS) -> dict:
                                             "all": round(float(stalled.mean()), 4),
                                             "off_square_failed_tail_mm": round(float(mm), 2),
                                             "off_square_failed_tail_deg": round(float(np.degrees(rad)), 2)}
-        print(f"into {len(kept)} stall point{'s' * (len(kept) != 1)} from {list(APPROACH_DEG)} deg off square, {m} ends stuck in "
-              f"{share['all']:.3f}: by angle {share['by_angle']}; met off square and failed, its last "
-              f"{APPROACH_STUCK_STEPS} steps span a median {mm:.1f} mm and {np.degrees(rad):.1f} deg", flush=True)
+        print(f"into {len(kept)} stall point{'s' * (len(kept) != 1)} from {list(APPROACH_DEG)} deg off square, "
+              f"{m} ends stuck in {share['all']:.3f}: by angle {share['by_angle']}; met off square and failed, "
+              f"its last {APPROACH_STUCK_STEPS} steps span a median {mm:.1f} mm and {np.degrees(rad):.1f} deg",
+              flush=True)
     return result
 
 
