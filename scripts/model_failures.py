@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """How do the robot models differ where a controller fails? The evidence behind docs/MODEL.md's
-"Why the planar robot fails more" and "Where the planar base loses".
+"Why the planar robot fails more", "Where the planar base loses" and "Pressed into a face, only the
+wheeled robot keeps moving".
 
 Eight measurements, all but the fourth and seventh noise-free so that only the physics differs:
 
