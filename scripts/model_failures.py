@@ -173,6 +173,23 @@ def drive(world, d, ctrl, servo=None) -> None:
     mujoco.mj_step(m, d)
 
 
+def place(world, d, x_mm: float, y_mm: float, heading: float) -> None:
+    """Reset `d` and stand the robot at (x, y) mm with this heading (rad): how each probe here starts."""
+    import mujoco
+
+    mujoco.mj_resetData(world.model, d)
+    q = world.base_qpos
+    d.qpos[q:q + world.pose_nq] = world.pose_qpos(x_mm, y_mm, heading)
+
+
+def action_ctrl(world, action: int, speed: float = 1.0) -> np.ndarray:
+    """The actuator controls of one of the paper's actions, noise off, at `speed` times the calibrated wheel
+    speed."""
+    from khepmj import motion
+
+    return world.motor_ctrl(np.array([motion.ACTION_WHEELS[action]]) * motion.WHEEL_SPEED_RAD_S * speed)[0]
+
+
 def pinned(world, outcomes) -> dict:
     """Over the failed episodes: share of steps pinned and share near an obstacle."""
     fails = np.nonzero(~outcomes.reached)[0]
@@ -260,18 +277,14 @@ def turn_off_wall(model: str) -> dict:
     from khepmj.world import World
 
     world = World("empty", model=model)
-    m = world.model
-    d = mujoco.MjData(m)
+    d = mujoco.MjData(world.model)
     out = {}
     for key, x, press in (("after_pressing", 1000.0 - 60.0, PRESS_STEPS), ("from_rest", 500.0, 0)):
-        mujoco.mj_resetData(m, d)
-        q = world.base_qpos
-        d.qpos[q:q + world.pose_nq] = world.pose_qpos(x, 500.0, 0.0)
+        place(world, d, x, 500.0, 0.0)
         turns = []
         for k in range(press + TURN_STEPS):
-            action = motion.FORWARD if k < press else motion.TURN_LEFT
             h0 = world.poses(d.qpos[None])[2][0]
-            drive(world, d, world.motor_ctrl(np.array([motion.ACTION_WHEELS[action]]) * motion.WHEEL_SPEED_RAD_S)[0])
+            drive(world, d, action_ctrl(world, motion.FORWARD if k < press else motion.TURN_LEFT))
             if k >= press:
                 turns.append(round(float((world.poses(d.qpos[None])[2][0] - h0 + np.pi) % (2 * np.pi) - np.pi), 4))
         out[key] = turns
@@ -287,18 +300,14 @@ def transitions(model: str, before: int = 20) -> dict:
     from khepmj.world import World
 
     world = World("empty", model=model)
-    m = world.model
-    d = mujoco.MjData(m)
+    d = mujoco.MjData(world.model)
     out = {}
     for a, b in ((a, b) for a in range(4) for b in range(4) if a != b):
-        mujoco.mj_resetData(m, d)
-        q = world.base_qpos
-        d.qpos[q:q + world.pose_nq] = world.pose_qpos(500.0, 500.0, 0.0)
+        place(world, d, 500.0, 500.0, 0.0)
         steps = []
         for k in range(before + AFTER_CHANGE_STEPS):
-            action = a if k < before else b
             x0, y0, h0 = (v[0] for v in world.poses(d.qpos[None]))
-            drive(world, d, world.motor_ctrl(np.array([motion.ACTION_WHEELS[action]]) * motion.WHEEL_SPEED_RAD_S)[0])
+            drive(world, d, action_ctrl(world, a if k < before else b))
             x1, y1, h1 = (v[0] for v in world.poses(d.qpos[None]))
             if k >= before:
                 steps.append([round(float((x1 - x0) * np.cos(h0) + (y1 - y0) * np.sin(h0)), 3),
@@ -347,7 +356,7 @@ def bouncing(model: str, changes: dict[str, float] | None = None) -> dict:
     steps. `changes` (VARIANTS) alter the wheeled model."""
     import mujoco
 
-    from khepmj.motion import WHEEL_SPEED_RAD_S, WHEELED_MODELS
+    from khepmj.motion import BACK, WHEELED_MODELS
     from khepmj.world import ROBOT_PREFIX, World
 
     if changes and model != "wheeled":
@@ -359,14 +368,11 @@ def bouncing(model: str, changes: dict[str, float] | None = None) -> dict:
     names = WHEELS if model in WHEELED_MODELS else ()
     wheels = {m.geom(ROBOT_PREFIX + n).id for n in names}
     wheel_dofs = [m.joint(ROBOT_PREFIX + n).dofadr[0] for n in names]
-    speed = WHEEL_SPEED_RAD_S * (changes or {}).get("wheel_speed", 1.0)
-    back = world.motor_ctrl(np.array([[-1.0, -1.0]]) * speed)[0]  # action 1: back, no noise
+    back = action_ctrl(world, BACK, (changes or {}).get("wheel_speed", 1.0))
     rows = {"wall_share": [], "wheel_off_share": [], "max_pitch_deg": [], "heading_range_deg": [],
             "wheel_spin_rad_s": []}
     for deg in BACK_ANGLES_DEG:
-        mujoco.mj_resetData(m, d)
-        q = world.base_qpos
-        d.qpos[q:q + world.pose_nq] = world.pose_qpos(900.0, 500.0, np.pi - np.radians(deg))
+        place(world, d, 900.0, 500.0, np.pi - np.radians(deg))
         at_wall = off = 0
         pitch = 0.0
         spin = []  # the wheels' mean |speed| in the steps touching the wall
@@ -383,7 +389,7 @@ def bouncing(model: str, changes: dict[str, float] | None = None) -> dict:
             heading = world.poses(d.qpos[None])[2][0]
             offsets.append(-float(np.degrees((heading % (2 * np.pi)) - np.pi)))
             if model == "wheeled":  # the others have no pitch joint
-                w, x, y, z = d.qpos[q + 3:q + 7]
+                w, x, y, z = d.qpos[world.base_qpos + 3:world.base_qpos + 7]
                 pitch = max(pitch, abs(float(np.degrees(np.arcsin(np.clip(2 * (w * y - z * x), -1, 1))))))
         rows["wall_share"].append(round(at_wall / BACK_STEPS, 2))
         rows["wheel_off_share"].append(round(off / at_wall, 2) if at_wall else 0.0)
@@ -404,14 +410,12 @@ def spin_up(changes: dict[str, float] | None = None, steps: int = 40) -> dict:
     control steps until one covers 0.9 of FORWARD_MM_PER_STEP, and the median step after the first five (mm)."""
     import mujoco
 
-    from khepmj.motion import FORWARD_MM_PER_STEP, WHEEL_SPEED_RAD_S
+    from khepmj.motion import FORWARD, FORWARD_MM_PER_STEP
 
     world, servo = wheeled_world(changes)
-    m = world.model
-    d = mujoco.MjData(m)
-    q = world.base_qpos
-    d.qpos[q:q + world.pose_nq] = world.pose_qpos(500.0, 500.0, 0.0)
-    forward = world.motor_ctrl(np.array([[1.0, 1.0]]) * WHEEL_SPEED_RAD_S * (changes or {}).get("wheel_speed", 1.0))[0]
+    d = mujoco.MjData(world.model)
+    place(world, d, 500.0, 500.0, 0.0)
+    forward = action_ctrl(world, FORWARD, (changes or {}).get("wheel_speed", 1.0))
     xy = []
     for _ in range(steps + 1):
         xy.append([float(v[0]) for v in world.poses(d.qpos[None])[:2]])

@@ -21,7 +21,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
-from model_failures import best_controllers  # noqa: E402  # scripts/model_failures.py, beside this one
+from model_failures import action_ctrl, best_controllers, place  # noqa: E402  # scripts/model_failures.py, beside this one
 
 from khepmj.cli import run, settings  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
@@ -129,18 +129,15 @@ def from_rest(world, steps: int = 4) -> dict:
 
     from khepmj import motion
 
-    m = world.model
-    d = mujoco.MjData(m)
+    d = mujoco.MjData(world.model)
     out = {}
     for name, action in (("forward_mm", motion.FORWARD), ("turn_rad", motion.TURN_LEFT)):
-        mujoco.mj_resetData(m, d)
-        q = world.base_qpos
-        d.qpos[q:q + world.pose_nq] = world.pose_qpos(500.0, 500.0, 0.0)
-        d.ctrl[:] = world.motor_ctrl(np.array([motion.ACTION_WHEELS[action]]) * motion.WHEEL_SPEED_RAD_S)[0]
+        place(world, d, 500.0, 500.0, 0.0)
+        d.ctrl[:] = action_ctrl(world, action)
         poses = []
         for _ in range(steps + 1):
             poses.append([float(v[0]) for v in world.poses(d.qpos[None])])
-            mujoco.mj_step(m, d)
+            mujoco.mj_step(world.model, d)
         p = np.array(poses)
         moves = np.hypot(*np.diff(p[:, :2], axis=0).T) if action == motion.FORWARD else np.diff(p[:, 2])
         out[name] = [round(float(v), 3) for v in moves]
