@@ -17,7 +17,12 @@ cd "$(dirname "$0")/.."
 PY=${PYTHON:-python}
 study() { "$PY" scripts/study.py --no-progress "$@"; }
 
-study --methods 1,2,6,8 --seeds 0-9 --arena ks-lamp --out studies/ks-lamp   # about 2.5 h
+# Method 1 starts "at the center of the environment"; in lamp.world the centre is the lamp itself, on
+# its cork. Fixed before any ks-lamp run: method 1 starts where the paper layout's centre stands from
+# its lamp (arena/paper.xml: lamp at 830, 780, so 330 mm west and 280 mm south of it), facing +x:
+# (170, 220, 0). The key is read by method 1 only (coevolution.fixed_start).
+KS_LAMP=(--arena ks-lamp --set "coevolution.fixed_start=[170,220,0]")
+study --methods 1,2,6,8 --seeds 0-9 "${KS_LAMP[@]}" --out studies/ks-lamp   # about 2.5 h
 study --methods 3,4,5 --seeds 0-9 --out studies/open                         # about 25 h
 study --methods 3,5 --seeds 0-9 --out studies/ks-lamp                        # about 17 h
 study --methods 7,4 --seeds 0-9 --out studies/ks-lamp                        # about 9.5 h
