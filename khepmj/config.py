@@ -13,10 +13,10 @@ from pathlib import Path
 
 import yaml
 
-from khepmj import motion
 from khepmj.errors import KhepmjError
+from khepmj.resources import CONFIG_DIR
+from khepmj.world import motion
 
-CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
 METHODS = tuple(range(1, 11))  # the paper's eight, and 9-10 beyond it (docs/MODEL.md)
 
 
@@ -26,7 +26,7 @@ def _rng(lo=None, hi=None, lo_open=False):
 
 @dataclass
 class World:
-    # the robot model (khepmj.world.ROBOT_MODELS): the wheeled Khepera, the same held upright (it
+    # the robot model (khepmj.world.world.ROBOT_MODELS): the wheeled Khepera, the same held upright (it
     # cannot tip), or a planar base with the same chassis and sensors (docs/MODEL.md; about 2.5x
     # cheaper to simulate)
     model: str = field(default="wheeled", metadata={"choices": motion.ROBOT_MODEL_NAMES})

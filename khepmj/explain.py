@@ -3,12 +3,12 @@
 Bastani, Pu & Solar-Lezama, "Verifiable Reinforcement Learning via Policy Extraction"
 (NeurIPS 2018): fit a tree on states labelled by the network, run the tree, label the states
 the tree itself visits, add them and refit; keep the round's tree that does best. Here the
-states are the evaluator's own episodes (khepmj.visits): each round runs the 100 test start
+states are the evaluator's own episodes (khepmj.sim.visits): each round runs the 100 test start
 points once and as many random free starts, with noise seeds of their own (never the test's),
 and the best round is the one whose tree reaches the lamp most often on that round's
 episodes. The tree is scikit-learn's DecisionTreeClassifier over the 16 readings in their own
 units (this module is the only one that imports scikit-learn, the optional extra `explain`);
-the result is a khepmj.tree.TreeController, which runs without it. `fidelity` then runs the
+the result is a khepmj.sim.tree.TreeController, which runs without it. `fidelity` then runs the
 paper's test (protocol.py) with the tree as the controller and measures how often it acts as
 the MLP would on the states it visits.
 """
@@ -17,12 +17,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from khepmj import motion, protocol
 from khepmj.errors import KhepmjError
-from khepmj.noise import derive_seed
-from khepmj.simulator import BatchSimulator, Jobs
-from khepmj.tree import TreeController, merge_leaves
-from khepmj.visits import Visits, visit
+from khepmj.sim import protocol
+from khepmj.sim.simulator import BatchSimulator, Jobs
+from khepmj.sim.tree import TreeController, merge_leaves
+from khepmj.sim.visits import Visits, visit
+from khepmj.world import motion
+from khepmj.world.noise import derive_seed
 
 ROUNDS = 6                 # DAgger rounds after the MLP's own episodes
 RANDOM_STARTS = 100        # random free starts per round, beside the 100 test starts
@@ -171,7 +172,7 @@ def rules_figure(world, report: dict, run: Visits, trials_shown: int = 1, shown_
     hold 1 % or more each, the others together in grey."""
     from matplotlib.figure import Figure
 
-    from khepmj.pictures import draw_arena
+    from khepmj.viz.pictures import draw_arena
 
     figure = Figure(figsize=(11, 5.2), dpi=80)
     ax, bars = figure.add_subplot(1, 2, 1), figure.add_subplot(1, 2, 2)

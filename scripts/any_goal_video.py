@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """A video of a run's best controller reaching lamps in a layout: RUN ARENA OUT.gif (issue 16).
 
-Three of the arena's ten test lamps (khepmj.protocol.lamp_positions: 1, 4, 7), each from one of its
+Three of the arena's ten test lamps (khepmj.sim.protocol.lamp_positions: 1, 4, 7), each from one of its
 test starts, drawn where each run had its lamp."""
 
 import sys
@@ -11,16 +11,16 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
 
-from khepmj.cli import run  # noqa: E402
+from khepmj.cli.common import run  # noqa: E402
 
 
 def main(argv=None):
     from khepmj.errors import KhepmjError
-    from khepmj.protocol import lamp_positions, test_points
-    from khepmj.render import write_video
-    from khepmj.runs import RunDir
-    from khepmj.simulator import BatchSimulator
-    from khepmj.world import World
+    from khepmj.evolution.runs import RunDir
+    from khepmj.sim.protocol import lamp_positions, test_points
+    from khepmj.sim.simulator import BatchSimulator
+    from khepmj.viz.render import write_video
+    from khepmj.world.world import World
 
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) != 3:

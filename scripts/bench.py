@@ -17,13 +17,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
 
-from khepmj.cli import run  # noqa: E402
-from khepmj.motion import ROBOT_MODEL_NAMES  # noqa: E402
+from khepmj.cli.common import run  # noqa: E402
+from khepmj.world.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
 
 def _jobs(world, n, seed=0):
-    from khepmj.controller import GENOME_LENGTH
-    from khepmj.simulator import Jobs
+    from khepmj.sim.controller import GENOME_LENGTH
+    from khepmj.sim.simulator import Jobs
 
     rng = np.random.default_rng(seed)
     pts = world.sample_free(rng, n)
@@ -34,7 +34,7 @@ def _jobs(world, n, seed=0):
 def record_controls(world, genomes, jobs, steps):
     """Each control step's actuator controls (B, nu) as the evaluator chooses them (the numpy loop, which
     chooses the same as the native one: tests/test_simulator.py)."""
-    from khepmj import simulator
+    from khepmj.sim import simulator
 
     record, apply = [], simulator.LockstepBatch.apply
 
@@ -54,7 +54,7 @@ def record_controls(world, genomes, jobs, steps):
 def world_before(arena, model):
     """The world as it was before issue 11: MuJoCo's BVH midphase and island discovery on (the native
     loop then reads MuJoCo's rangefinders: native_rays='mujoco')."""
-    from khepmj.world import SPEED_FLAGS, World
+    from khepmj.world.world import SPEED_FLAGS, World
 
     world = World(arena, model=model)
     world.model.opt.disableflags &= ~SPEED_FLAGS
@@ -77,7 +77,7 @@ def open_loop(world, jobs, threads, controls, cpu=None):
     import mujoco
     from mujoco import rollout
 
-    from khepmj import motion
+    from khepmj.world import motion
 
     m = world.model
     states = world.initial_states(jobs.x_mm, jobs.y_mm, jobs.heading)
@@ -96,7 +96,7 @@ def physics_only(world, jobs, controls, cpu):
     quiet, no visual geoms), one thread: the physics alone, what the closed loop adds to it aside."""
     import mujoco
 
-    from khepmj import native
+    from khepmj.sim import native
 
     lib = native.load()
     if lib is None:
@@ -121,7 +121,8 @@ def naive(world, genomes, jobs, steps):
     import mujoco
     import numpy as np
 
-    from khepmj import controller, motion, noise, sensors
+    from khepmj.sim import controller
+    from khepmj.world import motion, noise, sensors
 
     m = world.model
     d = mujoco.MjData(m)
@@ -152,8 +153,8 @@ def model_bench(args, model, threads, genomes_jobs=None):
     wheeled model, against the same loop as it was before issue 11, measured in the same run)."""
     import statistics
 
-    from khepmj.simulator import BatchSimulator
-    from khepmj.world import World
+    from khepmj.sim.simulator import BatchSimulator
+    from khepmj.world.world import World
 
     world = World(args.arena, model=model)
     genomes, jobs = genomes_jobs or _jobs(world, args.batch)
@@ -205,7 +206,7 @@ def evaluator_bench(args):
 
     import mujoco
 
-    from khepmj.simulator import BatchSimulator
+    from khepmj.sim.simulator import BatchSimulator
 
     threads = args.threads or os.cpu_count()
     models = {}
@@ -250,9 +251,9 @@ def generation_bench(args):
     import statistics
 
     from khepmj import config
-    from khepmj.backends import LocalBackend, SimulatorSettings
-    from khepmj.coevolution import Evolution, initial_state
-    from khepmj.world import World
+    from khepmj.backends.local import LocalBackend, SimulatorSettings
+    from khepmj.evolution.coevolution import Evolution, initial_state
+    from khepmj.world.world import World
 
     res = {}
     model = args.models[0]  # the first of --models: the robot the generations run on
@@ -284,14 +285,14 @@ def generation_bench(args):
 
 
 def vector_bench(args):
-    """khepmj.gym_vector's control steps/s at N robots (random actions, every robot running all its steps, as
+    """khepmj.envs.vector's control steps/s at N robots (random actions, every robot running all its steps, as
     the evaluator's loops are timed here) against the numpy loop's, both on this process's one core."""
     import os
     import statistics
 
-    from khepmj.gym_vector import KheperaVectorEnv
-    from khepmj.simulator import BatchSimulator
-    from khepmj.world import World
+    from khepmj.envs.vector import KheperaVectorEnv
+    from khepmj.sim.simulator import BatchSimulator
+    from khepmj.world.world import World
 
     n, steps = args.vector, args.steps
     world = World(args.arena, model=args.models[0])

@@ -24,9 +24,9 @@ ROOT = Path(__file__).resolve().parent.parent
 MEASURE = r"""
 import json, os, sys, time
 import numpy as np
-from khepmj.controller import GENOME_LENGTH
-from khepmj.simulator import BatchSimulator, Jobs
-from khepmj.world import World
+from khepmj.sim.controller import GENOME_LENGTH
+from khepmj.sim.simulator import BatchSimulator, Jobs
+from khepmj.world.world import World
 model, batch, steps, threads = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
 world = World("paper") if model == "wheeled" else World("paper", model=model)
 rng = np.random.default_rng(0)

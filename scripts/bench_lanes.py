@@ -18,16 +18,16 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from khepmj.cli import run  # noqa: E402
+from khepmj.cli.common import run  # noqa: E402
 
 
 def lane(cell: str, threads: int, trials: int, start: float) -> float:
     """(child) Seconds for the test of the cell's best controller at `trials`, from `start` on."""
     import numpy as np
 
-    from khepmj.protocol import test_jobs
-    from khepmj.simulator import BatchSimulator
-    from khepmj.world import World
+    from khepmj.sim.protocol import test_jobs
+    from khepmj.sim.simulator import BatchSimulator
+    from khepmj.world.world import World
 
     world = World("paper")
     sim = BatchSimulator(world, threads=threads)

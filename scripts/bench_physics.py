@@ -36,7 +36,7 @@ VARIANTS = ["base", "speed", "nosensor", "nomidphase", "noisland", "quiet", "nov
 
 
 def variant(world, name: str) -> mujoco.MjModel:
-    from khepmj.world import SPEED_FLAGS, VISUAL_ONLY, _compose
+    from khepmj.world.world import SPEED_FLAGS, VISUAL_ONLY, _compose
 
     root = world.mjcf_root
     if "novisual" in name.split("+"):
@@ -86,7 +86,7 @@ def main() -> int:
     import bench
     from mujoco import rollout
 
-    from khepmj.world import World
+    from khepmj.world.world import World
 
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("variants", nargs="*", default=VARIANTS, help="'+'-joined parts")
@@ -101,7 +101,7 @@ def main() -> int:
     s0 = world.initial_states(jobs.x_mm, jobs.y_mm, jobs.heading)
     models = {n: variant(world, n) for n in dict.fromkeys(["base", *args.variants])}
     times, finals = {n: [] for n in models}, {}
-    from khepmj import native
+    from khepmj.sim import native
 
     lib = native.load()
     with rollout.Rollout(nthread=0) as r:

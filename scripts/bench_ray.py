@@ -19,15 +19,15 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli import run  # noqa: E402
+from khepmj.cli.common import run  # noqa: E402
 
 
 def workload(world, n_jobs: int, n_genomes: int, seed: int):
     """A generation's worth of jobs of random controllers from random free starts."""
     import numpy as np
 
-    from khepmj.controller import GENOME_LENGTH
-    from khepmj.simulator import Jobs
+    from khepmj.sim.controller import GENOME_LENGTH
+    from khepmj.sim.simulator import Jobs
 
     rng = np.random.default_rng(seed)
     pts = world.sample_free(rng, n_jobs)
@@ -52,7 +52,7 @@ def same(a, b) -> bool:
 
 def small_batch_rate(world, genomes, jobs, batch: int, steps: int) -> float:
     """One thread's control steps per second on a batch of `batch` jobs (a chunk on a big cluster)."""
-    from khepmj.simulator import BatchSimulator
+    from khepmj.sim.simulator import BatchSimulator
 
     with BatchSimulator(world, threads=1, max_steps=steps) as sim:
         part = jobs.take(slice(0, batch))
@@ -71,7 +71,7 @@ def main() -> int:
     p.add_argument("--threads", type=int, default=os.cpu_count(), help="in-process backend threads")
     p.add_argument("--actors", type=int, help="Ray actors (default: CPUs / threads per actor)")
     p.add_argument("--threads-per-actor", type=int, default=1)
-    p.add_argument("--chunks-per-actor", type=int, help="default: khepmj.ray_backend.CHUNKS_PER_ACTOR")
+    p.add_argument("--chunks-per-actor", type=int, help="default: khepmj.backends.ray.CHUNKS_PER_ACTOR")
     p.add_argument("--chunk-sizes", type=int, nargs="*", default=[16, 47],
                    help="also time one thread on batches this small (6000 jobs on 128 actors: 47, 16)")
     p.add_argument("--seed", type=int, default=0)
@@ -82,9 +82,9 @@ def main() -> int:
     import numpy as np
     import ray
 
-    from khepmj.backends import LocalBackend, SimulatorSettings
-    from khepmj.ray_backend import CHUNKS_PER_ACTOR, RayBackend
-    from khepmj.world import World
+    from khepmj.backends.local import LocalBackend, SimulatorSettings
+    from khepmj.backends.ray import CHUNKS_PER_ACTOR, RayBackend
+    from khepmj.world.world import World
 
     world = World(args.arena)
     settings = SimulatorSettings(args.arena, max_steps=args.steps)

@@ -17,8 +17,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj import cli, gl, render  # noqa: E402
-from khepmj.world import World  # noqa: E402
+from khepmj.cli import common as cli  # noqa: E402
+from khepmj.viz import gl, render
+from khepmj.world.world import World  # noqa: E402
 
 
 def main() -> int:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli import run  # noqa: E402
+from khepmj.cli.common import run  # noqa: E402
 
 GRID_LAMPS = 5  # lamp positions of an any-goal run's grid.png (scripts/evaluate.py --lamps for more)
 
@@ -54,7 +54,7 @@ def resolve(args):
         cfg, _ = config.load(args.method, args.config, sets, args.preset)
         _arena_refs(cfg)
         return cfg, None
-    from khepmj.runs import RunDir
+    from khepmj.evolution.runs import RunDir
 
     rundir = RunDir.open(args.resume)
     stored = rundir.config()
@@ -83,8 +83,8 @@ def resolve(args):
 
 
 def _arena_refs(cfg) -> None:
-    """The arenas as the config records them (khepmj.world.arena_ref); a list of one is that arena."""
-    from khepmj.world import arena_ref
+    """The arenas as the config records them (khepmj.world.world.arena_ref); a list of one is that arena."""
+    from khepmj.world.world import arena_ref
 
     if len(cfg.arenas) == 1:
         cfg.arena, cfg.arenas = cfg.arenas[0], []
@@ -96,11 +96,12 @@ def main(argv=None):
     args = parse(argv)
     cfg, rundir = resolve(args)
 
-    from khepmj import config, plots
-    from khepmj.backends import SimulatorSettings, make_backend
-    from khepmj.layouts import load_worlds
+    from khepmj import config
+    from khepmj.backends.local import SimulatorSettings, make_backend
+    from khepmj.evolution.runs import RunDir, default_dir, evolve, open_state
     from khepmj.progress import Progress
-    from khepmj.runs import RunDir, default_dir, evolve, open_state
+    from khepmj.sim.layouts import load_worlds
+    from khepmj.viz import plots
 
     worlds = load_worlds(cfg.arenas or [cfg.arena], cfg.world.model)
     if cfg.coevolution.scheme == "ga_fixed":
@@ -157,10 +158,10 @@ def finish(cfg, worlds, rundir, state, video, plots):
     plots.patterns_figure(world, pats, rundir.path / "patterns.png", f"{title}: final evaluation patterns")
     if cfg.run.grid_png or video:
         try:
-            from khepmj import render
+            from khepmj.viz import render
         except ImportError:
             return False
-        from khepmj.backends import SimulatorSettings
+        from khepmj.backends.local import SimulatorSettings
 
         ev = cfg.evaluation
         arenas = (cfg.arenas or [cfg.arena])[:len(worlds) if cfg.run.grid_png else 1]  # a video films the first

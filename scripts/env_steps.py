@@ -20,9 +20,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli import run  # noqa: E402
+from khepmj.cli.common import run  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
-from khepmj.motion import ROBOT_MODEL_NAMES  # noqa: E402
+from khepmj.world.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
 
 def main(argv=None):
@@ -39,10 +39,10 @@ def main(argv=None):
     from rl_baseline import env_steps
 
     from khepmj import config
-    from khepmj.backends import LocalBackend, SimulatorSettings
-    from khepmj.coevolution import Evolution, initial_state
-    from khepmj.protocol import success_rate
-    from khepmj.world import World
+    from khepmj.backends.local import LocalBackend, SimulatorSettings
+    from khepmj.evolution.coevolution import Evolution, initial_state
+    from khepmj.sim.protocol import success_rate
+    from khepmj.world.world import World
 
     marks = sorted(env_steps(m) for m in args.marks)
     cfg_path, log_path = args.run / "config.yaml", args.run / "log.csv"

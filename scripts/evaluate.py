@@ -16,8 +16,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli import run  # noqa: E402
-from khepmj.motion import ROBOT_MODEL_NAMES  # noqa: E402
+from khepmj.cli.common import run  # noqa: E402
+from khepmj.world.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
 
 def main(argv=None):
@@ -39,14 +39,14 @@ def main(argv=None):
 
     import numpy as np
 
-    from khepmj.backends import SimulatorSettings, make_backend
-    from khepmj.controller import check_genomes
+    from khepmj.backends.local import SimulatorSettings, make_backend
     from khepmj.errors import KhepmjError
-    from khepmj.layouts import load_worlds
-    from khepmj.protocol import success_rate
-    from khepmj.runs import RunDir
-    from khepmj.tree import is_tree_file
-    from khepmj.tree import load as load_tree
+    from khepmj.evolution.runs import RunDir
+    from khepmj.sim.controller import check_genomes
+    from khepmj.sim.layouts import load_worlds
+    from khepmj.sim.protocol import success_rate
+    from khepmj.sim.tree import is_tree_file
+    from khepmj.sim.tree import load as load_tree
 
     if args.trials < 1:
         raise KhepmjError(f"--trials {args.trials}: must be at least 1")
@@ -107,8 +107,8 @@ def _generalisation(args, genome, worlds, max_steps, goal, noise, occl) -> int:
     """Every arena x every lamp position x the 100 starts x trials, on one backend."""
     import numpy as np
 
-    from khepmj.backends import SimulatorSettings, make_backend
-    from khepmj.protocol import lamp_success_rate
+    from khepmj.backends.local import SimulatorSettings, make_backend
+    from khepmj.sim.protocol import lamp_success_rate
 
     lamps = args.lamps or 1
     names = [str(w.arena_path) for w in worlds]
@@ -144,8 +144,8 @@ def _generalisation(args, genome, worlds, max_steps, goal, noise, occl) -> int:
 
 
 def _draw(path, world, res) -> None:
-    """The test over the arena (khepmj.pictures.grid_figure), without paths."""
-    from khepmj.pictures import grid_figure, save_png
+    """The test over the arena (khepmj.viz.pictures.grid_figure), without paths."""
+    from khepmj.viz.pictures import grid_figure, save_png
 
     path.parent.mkdir(parents=True, exist_ok=True)
     save_png(grid_figure(world, res, []), path)

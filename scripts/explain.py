@@ -19,8 +19,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli import run  # noqa: E402
-from khepmj.motion import ROBOT_MODEL_NAMES  # noqa: E402
+from khepmj.cli.common import run  # noqa: E402
+from khepmj.world.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
 
 def parse_args(argv=None):
@@ -47,7 +47,7 @@ def load_source(source: Path):
     import yaml
 
     from khepmj.errors import KhepmjError
-    from khepmj.tree import is_tree_file
+    from khepmj.sim.tree import is_tree_file
 
     config = {}
     path = source
@@ -96,11 +96,11 @@ def main(argv=None) -> int:
         raise KhepmjError(f"--out {out} already exists and is not empty: choose another folder")
 
     from khepmj import explain
-    from khepmj.controller import check_genomes
-    from khepmj.pictures import save_png
-    from khepmj.protocol import success_rate
-    from khepmj.simulator import BatchSimulator
-    from khepmj.world import World
+    from khepmj.sim.controller import check_genomes
+    from khepmj.sim.protocol import success_rate
+    from khepmj.sim.simulator import BatchSimulator
+    from khepmj.viz.pictures import save_png
+    from khepmj.world.world import World
 
     explain._tree_library()  # a missing scikit-learn fails before any work
     genome = check_genomes(genome)[0]

@@ -15,7 +15,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli import run  # noqa: E402
+from khepmj.cli.common import run  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 
 
@@ -51,7 +51,7 @@ def main(argv: list[str] | None = None) -> int:
     if not args.out.parent.is_dir():
         raise KhepmjError(f"--out {args.out}: no folder {args.out.parent}")
 
-    from khepmj import ksworld
+    from khepmj.world import ksworld
 
     world = ksworld.read_world(args.world)
     conv = ksworld.convert(world, args.out.stem, args.goal_lamp, lamp)
@@ -68,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _write_checked(xml: str, out: Path, source: Path) -> None:
     """Write atomically, and only an arena khepmj.World accepts."""
-    from khepmj.world import World
+    from khepmj.world.world import World
 
     fd, tmp = tempfile.mkstemp(prefix=f".{out.stem}-", suffix=".xml", dir=out.parent)
     try:

@@ -13,7 +13,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from khepmj.cli import run  # noqa: E402
+from khepmj.cli.common import run  # noqa: E402
 
 
 def main(argv=None):
@@ -21,7 +21,7 @@ def main(argv=None):
     p.add_argument("--page", type=Path, default=ROOT / "docs/REPRODUCTION.md")
     p.add_argument("--check", action="store_true", help="only say whether the page is up to date")
     args = p.parse_args(argv)
-    from khepmj.lead_tables import rewrite, updated
+    from khepmj.study.lead_tables import rewrite, updated
 
     if not args.check:
         print(f"{args.page}: {'rewritten' if rewrite(args.page, ROOT) else 'up to date'}")

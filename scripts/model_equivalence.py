@@ -35,7 +35,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli import run  # noqa: E402
+from khepmj.cli.common import run  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 
 MODELS = ("wheeled", "planar")  # the two compared unless --models names others
@@ -58,9 +58,9 @@ def interval95(values: list[float]) -> tuple[float, float, float]:
 def evolve(method: int, seed: int, model: str, overrides: list[str], preset: str | None, threads: int | None):
     """The best controller of one run, and the run's wall time."""
     from khepmj import config
-    from khepmj.backends import LocalBackend, SimulatorSettings
-    from khepmj.coevolution import Evolution, initial_state
-    from khepmj.world import World
+    from khepmj.backends.local import LocalBackend, SimulatorSettings
+    from khepmj.evolution.coevolution import Evolution, initial_state
+    from khepmj.world.world import World
 
     cfg, _ = config.load(method, overrides=[*overrides, f"seed={seed}", f"world.model={model}"], preset=preset)
     world = World(cfg.arena, model=model)
@@ -81,8 +81,8 @@ def evolve(method: int, seed: int, model: str, overrides: list[str], preset: str
 def study_cells(folders: list[Path], methods: list[int]):
     """(method, seed, trained model, best genome, config, test seed, recorded rate) of each finished cell."""
     from khepmj import config
-    from khepmj.runs import RunDir
-    from khepmj.study_folder import finished_cells, load_definition
+    from khepmj.evolution.runs import RunDir
+    from khepmj.study.folder import finished_cells, load_definition
 
     for folder in folders:
         d = load_definition(folder)
@@ -96,9 +96,9 @@ def study_cells(folders: list[Path], methods: list[int]):
 
 
 def test_on(genome, cfg, model: str, trials: int, threads: int | None, seed: int | None = None) -> float:
-    from khepmj.protocol import success_rate
-    from khepmj.simulator import BatchSimulator
-    from khepmj.world import World
+    from khepmj.sim.protocol import success_rate
+    from khepmj.sim.simulator import BatchSimulator
+    from khepmj.world.world import World
 
     ev = cfg.evaluation
     world = World(cfg.arena, model=model)
@@ -132,8 +132,8 @@ def summarise(rows: list[dict], models: tuple[str, str] = MODELS) -> dict:
 
 
 def model_pair(names: list[str]) -> tuple[str, str]:
-    """--models: two different robot models (khepmj.world.ROBOT_MODELS)."""
-    from khepmj.world import ROBOT_MODELS
+    """--models: two different robot models (khepmj.world.world.ROBOT_MODELS)."""
+    from khepmj.world.world import ROBOT_MODELS
 
     if len(names) != 2 or names[0] == names[1] or not set(names) <= set(ROBOT_MODELS):
         raise KhepmjError(f"--models {' '.join(names)}: give two different robot models of {', '.join(ROBOT_MODELS)}")

@@ -49,9 +49,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
 
-from khepmj.cli import run, settings  # noqa: E402
+from khepmj.cli.common import run, settings  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
-from khepmj.motion import ROBOT_MODEL_NAMES  # noqa: E402
+from khepmj.world.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
 MODELS = ROBOT_MODEL_NAMES
 PINNED_MM, PINNED_RAD = 0.5, 0.01
@@ -119,7 +119,7 @@ def parse(argv=None):
 def wheeled_world(changes: dict[str, float] | None = None):
     """World("empty") with the wheeled robot's settings in `changes` (VARIANTS) replaced, and the wheel
     servos' (kv, torque limit) where they act from outside the robot (motor_reaction 0), else None."""
-    from khepmj.world import ROBOT_PREFIX, World
+    from khepmj.world.world import ROBOT_PREFIX, World
 
     world = World("empty")
     m = world.model
@@ -159,7 +159,7 @@ def drive(world, d, ctrl, servo=None) -> None:
     servos' torques (the same law and limit) act on the wheels from outside the robot instead."""
     import mujoco
 
-    from khepmj.world import ROBOT_PREFIX
+    from khepmj.world.world import ROBOT_PREFIX
 
     m = world.model
     d.ctrl[:] = ctrl
@@ -185,7 +185,7 @@ def place(world, d, x_mm: float, y_mm: float, heading: float) -> None:
 def action_ctrl(world, action: int, speed: float = 1.0) -> np.ndarray:
     """The actuator controls of one of the paper's actions, noise off, at `speed` times the calibrated wheel
     speed."""
-    from khepmj import motion
+    from khepmj.world import motion
 
     return world.motor_ctrl(np.array([motion.ACTION_WHEELS[action]]) * motion.WHEEL_SPEED_RAD_S * speed)[0]
 
@@ -273,8 +273,8 @@ def turn_off_wall(model: str) -> dict:
     middle of the floor."""
     import mujoco
 
-    from khepmj import motion
-    from khepmj.world import World
+    from khepmj.world import motion
+    from khepmj.world.world import World
 
     world = World("empty", model=model)
     d = mujoco.MjData(world.model)
@@ -296,8 +296,8 @@ def transitions(model: str, before: int = 20) -> dict:
     of each of the first AFTER_CHANGE_STEPS steps of another, keyed "first>second" by action name."""
     import mujoco
 
-    from khepmj import motion
-    from khepmj.world import World
+    from khepmj.world import motion
+    from khepmj.world.world import World
 
     world = World("empty", model=model)
     d = mujoco.MjData(world.model)
@@ -334,9 +334,9 @@ def transition_gaps(models=MODELS) -> dict:
 
 def backing(model: str) -> list[float]:
     """Degrees from perpendicular at which a robot backed into a wall settles, per start angle."""
-    from khepmj import controller
-    from khepmj.simulator import BatchSimulator, Jobs, LockstepBatch
-    from khepmj.world import World
+    from khepmj.sim import controller
+    from khepmj.sim.simulator import BatchSimulator, Jobs, LockstepBatch
+    from khepmj.world.world import World
 
     sim = BatchSimulator(World("empty", model=model), threads=1, noise=False)
     angles = np.radians(BACK_ANGLES_DEG)
@@ -356,8 +356,8 @@ def bouncing(model: str, changes: dict[str, float] | None = None) -> dict:
     steps. `changes` (VARIANTS) alter the wheeled model."""
     import mujoco
 
-    from khepmj.motion import BACK, WHEELED_MODELS
-    from khepmj.world import ROBOT_PREFIX, World
+    from khepmj.world.motion import BACK, WHEELED_MODELS
+    from khepmj.world.world import ROBOT_PREFIX, World
 
     if changes and model != "wheeled":
         raise ValueError("VARIANTS are the wheeled model's settings")
@@ -410,7 +410,7 @@ def spin_up(changes: dict[str, float] | None = None, steps: int = 40) -> dict:
     control steps until one covers 0.9 of FORWARD_MM_PER_STEP, and the median step after the first five (mm)."""
     import mujoco
 
-    from khepmj.motion import FORWARD, FORWARD_MM_PER_STEP
+    from khepmj.world.motion import FORWARD, FORWARD_MM_PER_STEP
 
     world, servo = wheeled_world(changes)
     d = mujoco.MjData(world.model)
@@ -446,9 +446,9 @@ def main(argv=None):
             args.json.write_text(json.dumps({"back_angles_deg": list(BACK_ANGLES_DEG), "noise": False,
                                              "variants": rows}, indent=1) + "\n")
         return 0
-    from khepmj.protocol import test_jobs
-    from khepmj.simulator import BatchSimulator
-    from khepmj.world import World
+    from khepmj.sim.protocol import test_jobs
+    from khepmj.sim.simulator import BatchSimulator
+    from khepmj.world.world import World
 
     cells = best_controllers(args.study, args.method)
     worlds = {m: World(args.arena, model=m) for m in MODELS}
@@ -507,7 +507,7 @@ def main(argv=None):
 
 def best_controllers(study: Path, method: int) -> list:
     """(cell name, best genome) of each finished cell of `method` in a study folder, by seed."""
-    from khepmj.study_folder import finished_cells
+    from khepmj.study.folder import finished_cells
 
     cells = []
     for m, _, path in finished_cells(study):
@@ -542,8 +542,8 @@ def approaches(cells, worlds, points, trials: int = APPROACH_TRIALS) -> dict:
     along the face's normal, APPROACH_DEG off that heading, `trials` noise seeds (1, 2, ...) each, on each
     robot: the share of its episodes that end stuck (the last APPROACH_STUCK_STEPS of APPROACH_STEPS), by angle,
     and over those met off square that fail, the median reach and heading sweep of their last steps (tail_motion).
-    A point whose start is not free (khepmj.world.START_CLEARANCE_MM from every face) is left out."""
-    from khepmj.simulator import BatchSimulator, Jobs
+    A point whose start is not free (khepmj.world.world.START_CLEARANCE_MM from every face) is left out."""
+    from khepmj.sim.simulator import BatchSimulator, Jobs
 
     world = next(iter(worlds.values()))  # one arena: the robots differ, the faces do not
     angles = np.radians(APPROACH_DEG)
@@ -586,8 +586,8 @@ def approaches(cells, worlds, points, trials: int = APPROACH_TRIALS) -> dict:
 
 def stuck_rows(cells, worlds, trials: int) -> dict:
     """The stuck measurement (noise on, `trials` from each start point) of each (name, genome) on each model."""
-    from khepmj.protocol import test_jobs
-    from khepmj.simulator import BatchSimulator
+    from khepmj.sim.protocol import test_jobs
+    from khepmj.sim.simulator import BatchSimulator
 
     rows, total = [], {m: {"episodes": 0, "reached": 0, "stuck": 0, "other_failures": 0} for m in MODELS}
     for name, genome in cells:

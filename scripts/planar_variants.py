@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import numpy as np  # noqa: E402
 from model_failures import action_ctrl, best_controllers, place  # noqa: E402  # scripts/model_failures.py, beside this one
 
-from khepmj.cli import run, settings  # noqa: E402
+from khepmj.cli.common import run, settings  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 
 INF = float("inf")
@@ -68,7 +68,7 @@ def planar_xml(changes: dict[str, float]) -> str:
     """models/khepera-planar.xml with `changes` (SETTINGS) made."""
     import xml.etree.ElementTree as ET
 
-    from khepmj.world import ROBOT_MODELS
+    from khepmj.world.world import ROBOT_MODELS
 
     root = ET.parse(ROBOT_MODELS["planar"]).getroot()
     s = {k: v[4] for k, v in SETTINGS.items()} | changes
@@ -106,7 +106,7 @@ def planar_world(arena, changes: dict[str, float], folder: Path):
     """World(arena, model="planar") of the planar base with `changes` (SETTINGS) made."""
     import mujoco
 
-    from khepmj import world as world_module
+    from khepmj.world import world as world_module
 
     path = folder / "khepera-planar-variant.xml"
     path.write_text(planar_xml(changes))
@@ -127,7 +127,7 @@ def from_rest(world, steps: int = 4) -> dict:
     """Open-floor response, noise off: the first `steps` forward steps (mm) and turn steps (rad) from rest."""
     import mujoco
 
-    from khepmj import motion
+    from khepmj.world import motion
 
     d = mujoco.MjData(world.model)
     out = {}
@@ -145,8 +145,8 @@ def from_rest(world, steps: int = 4) -> dict:
 
 
 def rates(world, genomes, trials: int) -> list[float]:
-    from khepmj.protocol import success_rate
-    from khepmj.simulator import BatchSimulator
+    from khepmj.sim.protocol import success_rate
+    from khepmj.sim.simulator import BatchSimulator
 
     with BatchSimulator(world, noise=True) as sim:
         return [round(success_rate(g, world, trials, seed=0, simulator=sim)["success_rate"], 4) for g in genomes]
@@ -154,7 +154,7 @@ def rates(world, genomes, trials: int) -> list[float]:
 
 def main(argv=None):
     args = parse(argv)
-    from khepmj.world import World
+    from khepmj.world.world import World
 
     cells = best_controllers(args.study, args.method)
     genomes = [genome for _, genome in cells]

@@ -22,7 +22,7 @@ import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 os.environ.setdefault("PYGLFW_PREVIEW", "1")
-# the same packages as khepmj.gl.DEBIAN_PACKAGES, which cannot be imported before this check
+# the same packages as khepmj.viz.gl.DEBIAN_PACKAGES, which cannot be imported before this check
 GL_HINT = ("on Debian/Ubuntu apt-get install libegl1 libgl1 libopengl0 libgl1-mesa-dri for egl; "
            "libosmesa6 for osmesa")
 
@@ -38,15 +38,16 @@ except Exception as exc:  # they raise ImportError, AttributeError or RuntimeErr
           f"({detail}); {GL_HINT}, or unset MUJOCO_GL to let render.py choose", file=sys.stderr)
     sys.exit(2)
 
-from khepmj import cli, render  # noqa: E402
-from khepmj.controller import check_genomes  # noqa: E402
+from khepmj.cli import common as cli  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 from khepmj.fitness import MAX_STEPS  # noqa: E402
-from khepmj.motion import ROBOT_MODEL_NAMES  # noqa: E402
-from khepmj.simulator import BatchSimulator  # noqa: E402
-from khepmj.tree import is_tree_file  # noqa: E402
-from khepmj.tree import load as load_tree  # noqa: E402
-from khepmj.world import World  # noqa: E402
+from khepmj.sim.controller import check_genomes  # noqa: E402
+from khepmj.sim.simulator import BatchSimulator  # noqa: E402
+from khepmj.sim.tree import is_tree_file  # noqa: E402
+from khepmj.sim.tree import load as load_tree  # noqa: E402
+from khepmj.viz import render  # noqa: E402
+from khepmj.world.motion import ROBOT_MODEL_NAMES  # noqa: E402
+from khepmj.world.world import World  # noqa: E402
 
 
 def parse_args(argv=None) -> argparse.Namespace:

@@ -15,11 +15,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli import run  # noqa: E402
+from khepmj.cli.common import run  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
-from khepmj.motion import ROBOT_MODEL_NAMES  # noqa: E402
+from khepmj.world.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
-POLICY_NAMES = ("mlp17", "64x64")  # khepmj.rl.POLICIES, named here so --help needs no torch
+POLICY_NAMES = ("mlp17", "64x64")  # khepmj.rl.ppo.POLICIES, named here so --help needs no torch
 
 
 def env_steps(text: str) -> int:
@@ -42,7 +42,7 @@ def main(argv=None):
     p.add_argument("--arena", default="paper")
     p.add_argument("--model", default="planar",
                    help="robot model, wheeled, upright or planar (the paper study's: planar)")
-    p.add_argument("--reward", default="shaped", help="fitness (at the last step) or shaped (khepmj.env)")
+    p.add_argument("--reward", default="shaped", help="fitness (at the last step) or shaped (khepmj.envs.dm)")
     p.add_argument("--envs", default="32", help="robots stepped in lockstep")
     p.add_argument("--rollout-steps", default="512", help="steps per robot between PPO updates (PPO's n_steps)")
     p.add_argument("--curve-points", default="10", help="times the policy is tested during training")
@@ -66,10 +66,10 @@ def main(argv=None):
     if args.out.exists() and not args.out.is_dir():
         raise KhepmjError(f"--out {args.out}: exists and is not a folder")
 
-    from khepmj.world import World
+    from khepmj.world.world import World
 
     world = World(args.arena, model=args.model)  # an unknown arena stops here, before anything is written
-    from khepmj import rl
+    from khepmj.rl import ppo as rl
 
     settings = {"budget": budget, "policy": args.policy, "seed": seed, "envs": envs, "rollout_steps": rollout,
                 "reward": args.reward, "max_steps": max_steps, "trials": trials, "curve_points": points,

@@ -14,14 +14,14 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli import run  # noqa: E402
+from khepmj.cli.common import run  # noqa: E402
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("folder", type=Path, nargs="?", default=Path("studies/rl"), help="default: studies/rl")
     args = p.parse_args(argv)
-    from khepmj.rl_report import write_report
+    from khepmj.rl.report import write_report
 
     print(write_report(args.folder))
     return 0

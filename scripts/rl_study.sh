@@ -54,6 +54,6 @@ PY
     mv "$cell/steps.json.tmp" "$cell/steps.json"
   done
 done
-# report.md, summary.csv and curve.png from the JSON above (khepmj.rl_report)
+# report.md, summary.csv and curve.png from the JSON above (khepmj.rl.report)
 "$PYTHON" scripts/rl_report.py "$OUT"
 echo "done: $OUT"

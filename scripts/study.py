@@ -12,7 +12,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli import run  # noqa: E402
+from khepmj.cli.common import run  # noqa: E402
 
 
 def parse(argv=None):
@@ -43,13 +43,13 @@ def main(argv=None):
     if args.report is not None:
         if args.out is not None:
             raise KhepmjError("--report DIR writes a report only: give it without --out")
-        from khepmj.study_report import write_report
+        from khepmj.study.report import write_report
 
         print(write_report(args.report))
         return 0
     if args.out is None:
         raise KhepmjError("--out is needed: the study folder, e.g. --out studies/NAME (or --report DIR)")
-    from khepmj import study
+    from khepmj.study import grid as study
 
     opts = study.Options(args.out, args.methods, args.seeds, args.arena, list(args.set), args.preset,
                          args.generations, args.test_trials, args.config, args.threads, args.backend,

@@ -5,7 +5,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from khepmj.world import World  # noqa: E402
+from khepmj.world.world import World  # noqa: E402
 
 
 @pytest.fixture(scope="session")

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from khepmj.backends import LocalBackend, SimulatorSettings
+from khepmj.backends.local import LocalBackend, SimulatorSettings
 
 
 class Recorder:

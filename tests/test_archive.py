@@ -13,10 +13,11 @@ import numpy as np
 import pytest
 from recording import Recorder
 
-from khepmj import config, hall_of_fame
-from khepmj.coevolution import Evolution, State, _jobs, initial_state, shared_difficulty, sharing_counts
+from khepmj import config
 from khepmj.errors import KhepmjError
-from khepmj.study_folder import evaluations_per_generation, parse_methods
+from khepmj.evolution import hall_of_fame
+from khepmj.evolution.coevolution import Evolution, State, _jobs, initial_state, shared_difficulty, sharing_counts
+from khepmj.study.folder import evaluations_per_generation, parse_methods
 
 ROOT = Path(__file__).resolve().parent.parent
 COEVOLVE = [sys.executable, str(ROOT / "scripts" / "coevolve.py")]
@@ -126,9 +127,9 @@ def test_archive_solved_entries_leave_first():
 
 def test_archive_measures_a_pattern_with_its_lamp_and_arena():
     """Any goal, several arenas: a start near an entry's start is a new problem when its lamp is far
-    or its arena another (the sharing distance, khepmj.patterns), and the log's spread says so."""
-    from khepmj.patterns import PatternSpace
-    from khepmj.world import World
+    or its arena another (the sharing distance, khepmj.evolution.patterns), and the log's spread says so."""
+    from khepmj.evolution.patterns import PatternSpace
+    from khepmj.world.world import World
 
     space = PatternSpace([World("empty"), World("open")], any_goal=True)
     entry = np.array([[200, 200, 0, 800, 800, 0]], float)
@@ -144,7 +145,7 @@ def test_archive_measures_a_pattern_with_its_lamp_and_arena():
     pats = np.array(entry.tolist() + far_lamp + other_arena, float)
     assert space.spread_mm(pats) == pytest.approx(600.0), "the one same-arena pair: lamps 600 mm apart"
     paper = PatternSpace(World("empty"))
-    from khepmj.coevolution import spread_mm
+    from khepmj.evolution.coevolution import spread_mm
     assert paper.spread_mm(pats[:, :3]) == spread_mm(pats[:, :3])
 
 

@@ -6,9 +6,9 @@ import sys
 import numpy as np
 import pytest
 
-from khepmj import controller
-from khepmj.simulator import BatchSimulator, Jobs, LockstepBatch
-from khepmj.world import ARENA_DIR, ROOT, World
+from khepmj.sim import controller
+from khepmj.sim.simulator import BatchSimulator, Jobs, LockstepBatch
+from khepmj.world.world import ARENA_DIR, ROOT, World
 
 EMPTY = (ARENA_DIR / "empty.xml").read_text()
 LAMP = '<site name="lamp" type="sphere" pos="0.8 0.8 0.03" size="0.017" rgba="1 0.9 0.1 1"/>'
@@ -77,7 +77,7 @@ def test_an_unreachable_lamp_is_refused_in_one_line(tmp_path, case, script):
 
 
 def test_obstacles_without_a_material_are_drawn_in_the_arenas_colours(tmp_path):
-    from khepmj import render
+    from khepmj.viz import render
 
     plain = EMPTY.replace(' material="wall"', "").replace(
         LAMP, '<geom name="block" type="box" pos="0.5 0.5 0.03" size="0.1 0.1 0.03"/>' + LAMP)

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from khepmj import config
-from khepmj.backends import LocalBackend, SimulatorSettings
-from khepmj.coevolution import (
+from khepmj.backends.local import LocalBackend, SimulatorSettings
+from khepmj.evolution.coevolution import (
     Evolution,
     initial_state,
     inter_generation_fitness,

@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 
 from khepmj import config
-from khepmj.fingerprint import of_run
-from khepmj.study_report import write_report
-from khepmj.world import World
+from khepmj.sim.fingerprint import of_run
+from khepmj.study.report import write_report
+from khepmj.world.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
 STUDIES = sorted(p.parent for p in (ROOT / "studies").glob("**/study.yaml"))
@@ -28,7 +28,7 @@ def test_a_committed_report_regenerates_from_its_cells(study, tmp_path):
 
 
 def test_the_committed_rl_report_regenerates_from_its_runs(tmp_path):
-    from khepmj.rl_report import write_report
+    from khepmj.rl.report import write_report
 
     copy = tmp_path / "rl"
     shutil.copytree(ROOT / "studies/rl", copy, ignore=shutil.ignore_patterns("model.zip", "*.log"))

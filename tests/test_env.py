@@ -1,4 +1,4 @@
-"""khepmj.env: dm_env's conformance tests, and an episode is the evaluator's job bit for bit."""
+"""khepmj.envs.dm: dm_env's conformance tests, and an episode is the evaluator's job bit for bit."""
 
 import os
 
@@ -11,12 +11,12 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from dm_env import test_utils  # noqa: E402
 
-from khepmj import controller  # noqa: E402
-from khepmj.env import KheperaEnv  # noqa: E402
+from khepmj.envs.dm import KheperaEnv  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 from khepmj.fitness import B_MM, A  # noqa: E402
-from khepmj.simulator import BatchSimulator, Jobs  # noqa: E402
-from khepmj.world import World  # noqa: E402
+from khepmj.sim import controller  # noqa: E402
+from khepmj.sim.simulator import BatchSimulator, Jobs  # noqa: E402
+from khepmj.world.world import World  # noqa: E402
 
 WORLD = World("corner")  # its obstacle_block and open floor are named below
 SHORT = 50  # steps per episode in the conformance tests: two episodes end in each sequence

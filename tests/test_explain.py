@@ -1,4 +1,4 @@
-"""Decision trees read off a controller (khepmj.tree, khepmj.explain, scripts/explain.py)."""
+"""Decision trees read off a controller (khepmj.sim.tree, khepmj.explain, scripts/explain.py)."""
 
 import json
 import subprocess
@@ -9,18 +9,19 @@ import numpy as np
 import pytest
 import yaml
 
-from khepmj import controller, motion
-from khepmj.env import KheperaEnv
+from khepmj.envs.dm import KheperaEnv
 from khepmj.errors import KhepmjError
-from khepmj.protocol import success_rate
-from khepmj.render import rules_in_force
-from khepmj.simulator import BatchSimulator, Jobs
-from khepmj.tree import TreeController, from_arrays, load, merge_leaves
-from khepmj.visits import visit
+from khepmj.sim import controller
+from khepmj.sim.protocol import success_rate
+from khepmj.sim.simulator import BatchSimulator, Jobs
+from khepmj.sim.tree import TreeController, from_arrays, load, merge_leaves
+from khepmj.sim.visits import visit
+from khepmj.viz.render import rules_in_force
+from khepmj.world import motion
 
 ROOT = Path(__file__).resolve().parent.parent
 EXPLAIN = [sys.executable, str(ROOT / "scripts" / "explain.py")]
-AT = 500.0  # the hand-made rule's IR threshold: no noisy IR count lies within 308..693 (khepmj.sensors)
+AT = 500.0  # the hand-made rule's IR threshold: no noisy IR count lies within 308..693 (khepmj.world.sensors)
 
 
 def hand_genome(front: int = 2, side: int = 5) -> np.ndarray:

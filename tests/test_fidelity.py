@@ -7,12 +7,14 @@ import numpy as np
 import pytest
 from recording import Recorder
 
-from khepmj import config, controller, ga
-from khepmj.coevolution import Evolution, f_max, initial_state, repair, shared_difficulty
+from khepmj import config
 from khepmj.errors import KhepmjError
-from khepmj.protocol import GOAL_MARGIN_MM, MIN_SEPARATION_MM, test_points
-from khepmj.simulator import BatchSimulator, Jobs
-from khepmj.world import ARENA_DIR, ROOT, World
+from khepmj.evolution import ga
+from khepmj.evolution.coevolution import Evolution, f_max, initial_state, repair, shared_difficulty
+from khepmj.sim import controller
+from khepmj.sim.protocol import GOAL_MARGIN_MM, MIN_SEPARATION_MM, test_points
+from khepmj.sim.simulator import BatchSimulator, Jobs
+from khepmj.world.world import ARENA_DIR, ROOT, World
 
 SHIPPED = sorted(p.stem for p in ARENA_DIR.glob("*.xml"))
 
@@ -32,7 +34,7 @@ def test_test_starts_are_off_the_goal_distinct_and_free(arena):
 def test_an_all_zero_genome_gets_no_free_success(corner_world):
     """Before: grid point (850, 850) lay on corner.xml's lamp (the default until 2026-12-14), a
     success at step 0 in every trial."""
-    from khepmj.protocol import success_rate
+    from khepmj.sim.protocol import success_rate
 
     sim = BatchSimulator(corner_world, max_steps=1)
     res = success_rate(np.zeros(controller.GENOME_LENGTH), simulator=sim, trials=1)
@@ -199,7 +201,7 @@ def test_visual_geoms_are_invisible_to_the_ir(tmp_path):
     path.write_text(text)
     world = World(path)
     sim = BatchSimulator(world, threads=1, noise=False)
-    from khepmj.simulator import LockstepBatch
+    from khepmj.sim.simulator import LockstepBatch
 
     w_in, w_out = controller.split(np.zeros((1, controller.GENOME_LENGTH)))
     # facing +y, 20 mm from the decal's face: sensors 2 and 3 would read 1023

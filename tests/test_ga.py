@@ -1,6 +1,6 @@
 import numpy as np
 
-from khepmj import ga
+from khepmj.evolution import ga
 
 
 def test_truncation_keeps_the_best_fifth():

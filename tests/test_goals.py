@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 from outcomes import assert_same_outcomes
 
-from khepmj.controller import GENOME_LENGTH
 from khepmj.errors import KhepmjError
-from khepmj.simulator import BatchSimulator, Jobs, LockstepBatch
+from khepmj.sim.controller import GENOME_LENGTH
+from khepmj.sim.simulator import BatchSimulator, Jobs, LockstepBatch
 
 MOVED = (250.0, 250.0)  # a free place in arena/paper.xml, far from its lamp (830, 780)
 
@@ -24,7 +24,7 @@ def _goal_jobs(world, rng, n):
 
 
 def test_a_jobs_lamp_moves_the_goal(rng):
-    from khepmj.world import World
+    from khepmj.world.world import World
 
     world = World("paper", model="planar")
     sim = BatchSimulator(world, threads=1, max_steps=30)
@@ -43,7 +43,7 @@ def test_a_jobs_lamp_moves_the_goal(rng):
 
 
 def test_a_jobs_lamp_moves_the_light_readings(rng):
-    from khepmj.world import World
+    from khepmj.world.world import World
 
     world = World("paper", model="planar")
     sim = BatchSimulator(world, threads=1, max_steps=10, noise=False)
@@ -65,8 +65,8 @@ def test_a_jobs_lamp_moves_the_light_readings(rng):
 @pytest.mark.parametrize("arena,model", [("paper", "wheeled"), ("ks-T", "planar")])
 def test_both_loops_agree_with_per_job_lamps(arena, model, rng, monkeypatch):
     """Bit for bit, with each job's own lamp (ks-T: two more lamps that stay where they stand)."""
-    from khepmj import simulator
-    from khepmj.world import World
+    from khepmj.sim import simulator
+    from khepmj.world.world import World
 
     monkeypatch.setattr(simulator, "NATIVE_CHUNK_JOBS", 16)
     world = World(arena, model=model)
@@ -87,7 +87,7 @@ def test_both_loops_agree_with_per_job_lamps(arena, model, rng, monkeypatch):
 
 
 def test_a_lamp_in_an_obstacle_is_refused():
-    from khepmj.world import World
+    from khepmj.world.world import World
 
     world = World("paper", model="planar")
     sim = BatchSimulator(world, threads=1, max_steps=5)
@@ -98,7 +98,7 @@ def test_a_lamp_in_an_obstacle_is_refused():
 
 
 def test_env_draws_a_lamp_each_episode_and_is_the_evaluators_job():
-    from khepmj.env import KheperaEnv
+    from khepmj.envs.dm import KheperaEnv
 
     env = KheperaEnv("paper", lamp="random", random=5, model="planar", max_steps=40)
     goals = []
@@ -120,7 +120,7 @@ def test_env_draws_a_lamp_each_episode_and_is_the_evaluators_job():
 def test_a_picture_draws_the_lamp_where_the_job_had_it():
     import mujoco
 
-    from khepmj.world import World
+    from khepmj.world.world import World
 
     world = World("paper", model="planar")
     model = world.render_model

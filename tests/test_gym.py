@@ -1,4 +1,4 @@
-"""khepmj.gym_env and khepmj.gym_vector: Gymnasium's checker, the evaluator's job bit for bit, and N robots in
+"""khepmj.envs.gym and khepmj.envs.vector: Gymnasium's checker, the evaluator's job bit for bit, and N robots in
 lockstep that are the single env robot by robot, across autoresets."""
 
 import os
@@ -15,12 +15,15 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
-from khepmj import controller, simulator  # noqa: E402
+from khepmj.envs.gym import ENV_ID, KheperaGymEnv  # noqa: E402
+from khepmj.envs.vector import KheperaVectorEnv, run_policy  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
-from khepmj.gym_env import ENV_ID, KheperaGymEnv  # noqa: E402
-from khepmj.gym_vector import KheperaVectorEnv, run_policy  # noqa: E402
-from khepmj.simulator import BatchSimulator, Jobs  # noqa: E402
-from khepmj.world import World  # noqa: E402
+from khepmj.sim import (
+    controller,  # noqa: E402
+    simulator,
+)
+from khepmj.sim.simulator import BatchSimulator, Jobs  # noqa: E402
+from khepmj.world.world import World  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 WORLD = World("corner")
@@ -51,13 +54,13 @@ def test_check_env_passes_without_warnings(kwargs):
 def test_registered_with_gymnasium_and_in_the_packaging_entry_points():
     env = gym.make(ENV_ID, arena="corner", max_steps=10)
     assert isinstance(env.unwrapped, KheperaGymEnv)
-    assert isinstance(gym.make(f"khepmj.gym_env:{ENV_ID}", arena=WORLD).unwrapped, KheperaGymEnv)
+    assert isinstance(gym.make(f"khepmj.envs.gym:{ENV_ID}", arena=WORLD).unwrapped, KheperaGymEnv)
     vec = gym.make_vec(ENV_ID, num_envs=3, vectorization_mode="vector_entry_point", arena=WORLD)
     assert isinstance(vec, KheperaVectorEnv) and vec.observation_space.shape == (3, 16)
     entry = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["entry-points"]["gymnasium.envs"]
     register = EntryPoint("khepmj", entry["khepmj"], "gymnasium.envs").load()
     register()  # a second registration changes nothing
-    assert gym.spec(ENV_ID).entry_point == "khepmj.gym_env:KheperaGymEnv"
+    assert gym.spec(ENV_ID).entry_point == "khepmj.envs.gym:KheperaGymEnv"
 
 
 @pytest.mark.parametrize("start, reward", [(None, "fitness"), (NEAR_GOAL, "shaped")])

@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from khepmj import ksworld
 from khepmj.errors import KhepmjError
-from khepmj.world import World
+from khepmj.world import ksworld
+from khepmj.world.world import World
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "scripts" / "import_world.py"

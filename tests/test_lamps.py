@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from khepmj import sensors
-from khepmj.world import World
+from khepmj.world import sensors
+from khepmj.world.world import World
 
 
 def single_lamp(d_mm: np.ndarray, angle: np.ndarray) -> np.ndarray:

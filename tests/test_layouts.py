@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 from cli import one_line_error
 
-from khepmj.controller import GENOME_LENGTH
-from khepmj.layouts import LayoutSimulator
-from khepmj.patterns import PatternSpace
-from khepmj.simulator import BatchSimulator, Jobs
+from khepmj.evolution.patterns import PatternSpace
+from khepmj.sim.controller import GENOME_LENGTH
+from khepmj.sim.layouts import LayoutSimulator
+from khepmj.sim.simulator import BatchSimulator, Jobs
 
 ROOT = Path(__file__).resolve().parent.parent
 COEVOLVE = [sys.executable, str(ROOT / "scripts" / "coevolve.py")]
@@ -46,7 +46,7 @@ def two_arenas(tmp_path_factory):
 
 
 def test_jobs_of_two_arenas_are_each_arenas_own(rng):
-    from khepmj.world import World
+    from khepmj.world.world import World
 
     worlds = [World("paper", model="planar"), World("empty", model="planar")]
     sims = [BatchSimulator(w, threads=1, max_steps=120) for w in worlds]
@@ -66,7 +66,7 @@ def test_jobs_of_two_arenas_are_each_arenas_own(rng):
 
 
 def test_patterns_carry_lamp_and_arena_and_stay_free(rng):
-    from khepmj.world import World
+    from khepmj.world.world import World
 
     worlds = [World("paper", model="planar"), World("maze", model="planar")]
     space = PatternSpace(worlds, any_goal=True)
@@ -133,8 +133,8 @@ def test_evaluate_lamps_and_held_out_arenas(two_arenas, tmp_path):
 
 
 def test_lamp_positions_are_fixed_by_the_arena():
-    from khepmj.protocol import lamp_positions
-    from khepmj.world import World
+    from khepmj.sim.protocol import lamp_positions
+    from khepmj.world.world import World
 
     world = World("paper", model="planar")
     a, b = lamp_positions(world, 10), lamp_positions(World("paper"), 10)
@@ -168,9 +168,9 @@ def test_an_arena_list_with_one_that_fails_is_one_line(tmp_path):
 
 def test_two_arenas_on_ray_are_the_local_answer(rng):
     ray = pytest.importorskip("ray")
-    from khepmj.backends import LocalBackend, SimulatorSettings
-    from khepmj.ray_backend import RayBackend
-    from khepmj.world import World
+    from khepmj.backends.local import LocalBackend, SimulatorSettings
+    from khepmj.backends.ray import RayBackend
+    from khepmj.world.world import World
 
     settings = SimulatorSettings("paper", max_steps=80, model="planar", arenas=("paper", "empty"))
     worlds = [World("paper", model="planar"), World("empty", model="planar")]

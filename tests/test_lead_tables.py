@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from khepmj.errors import KhepmjError
-from khepmj.lead_tables import END, rewrite
+from khepmj.study.lead_tables import END, rewrite
 
 ROOT = Path(__file__).resolve().parent.parent
 HEADER = "method,runs,mean_success,ci_low,ci_high,best,worst,mean_wall_seconds,evaluations_per_generation\n"

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from khepmj.errors import KhepmjError
-from khepmj.world import ROBOT_MODELS, ROBOT_XML, World
+from khepmj.world.world import ROBOT_MODELS, ROBOT_XML, World
 
 
 def test_robot_compiles_alone_with_named_parts():
@@ -40,7 +40,7 @@ def test_arenas_load(arena):
 
 
 def test_corner_layout_blocks_some_straight_lines(corner_world):
-    from khepmj.protocol import test_points
+    from khepmj.sim.protocol import test_points
 
     pts = test_points(corner_world)[:, :2]
     blocked = corner_world.footprints.segment_blocked(pts, corner_world.goal_mm[None])

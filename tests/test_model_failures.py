@@ -8,7 +8,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from khepmj.world import ROBOT_PREFIX
+from khepmj.world.world import ROBOT_PREFIX
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "scripts"))
@@ -155,8 +155,8 @@ def test_in_free_space_the_planar_base_steps_as_the_upright_robot_after_every_ch
 
 
 def test_an_episode_that_ends_without_moving_is_stuck_and_its_pose_is_read_against_the_nearest_face():
-    from khepmj.jobs import Outcomes
-    from khepmj.world import World
+    from khepmj.sim.jobs import Outcomes
+    from khepmj.world.world import World
 
     world = World("empty")
     n = model_failures.STUCK_STEPS + 50
@@ -185,8 +185,8 @@ def test_bad_trials_are_refused_in_one_line(tmp_path):
 
 
 def test_paths_that_part_are_told_apart_by_where_they_part():
-    from khepmj.jobs import Outcomes
-    from khepmj.world import World
+    from khepmj.sim.jobs import Outcomes
+    from khepmj.world.world import World
 
     world = World("empty")
     n = 60
@@ -205,7 +205,7 @@ def test_paths_that_part_are_told_apart_by_where_they_part():
 
 
 def test_stuck_places_are_pooled_and_read_as_square_to_their_face():
-    from khepmj.world import World
+    from khepmj.world.world import World
 
     world = World("empty")
     # three episodes stuck with the rear on the east wall near y 500 (one 5 mm off), one front on at the north wall
@@ -217,7 +217,7 @@ def test_stuck_places_are_pooled_and_read_as_square_to_their_face():
 
 
 def test_backing_for_ever_into_a_wall_only_the_wheeled_robot_keeps_moving_unless_it_meets_it_square():
-    from khepmj.world import World
+    from khepmj.world.world import World
 
     worlds = {m: World("empty", model=m) for m in model_failures.MODELS}
     backer = np.zeros(323)  # both outputs at 0.5, neither high: "back" on every step
@@ -235,7 +235,7 @@ def test_backing_for_ever_into_a_wall_only_the_wheeled_robot_keeps_moving_unless
 
 def test_the_wheeled_robot_stalls_at_the_door_only_when_it_meets_a_face_exactly_square():
     # the recorded method-2 controllers (studies/paper), into the door's faces where the planar base stalls
-    from khepmj.world import World
+    from khepmj.world.world import World
 
     cells = model_failures.best_controllers(ROOT / "studies" / "paper", 2)
     worlds = {m: World("paper", model=m) for m in model_failures.MODELS}

@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from khepmj import controller, motion
-from khepmj.simulator import BatchSimulator, Jobs, LockstepBatch
+from khepmj.sim import controller
+from khepmj.sim.simulator import BatchSimulator, Jobs, LockstepBatch
+from khepmj.world import motion
 
 
 def _drive(world, action, steps=40, start=(500.0, 500.0, 0.3)):
@@ -81,7 +82,7 @@ def test_full_speed_reversals_every_step_are_stable(model_empty_world):
 
 def _noisy_poses(world, action, start, robots=100, steps=120, settle=20):
     """Poses (steps - settle + 1, robots, 3) of robots holding one action with the paper's motor noise."""
-    from khepmj import noise
+    from khepmj.world import noise
 
     sim = BatchSimulator(world, threads=1, noise=True)
     jobs = Jobs.make(0, *start, np.arange(robots))

@@ -7,7 +7,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from khepmj.world import ROBOT_PREFIX, World
+from khepmj.world.world import ROBOT_PREFIX, World
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "scripts"))
@@ -51,7 +51,7 @@ def test_each_setting_lands_in_the_model(tmp_path):
 
 
 def test_the_planar_table_is_left_as_it_was(tmp_path):
-    from khepmj import world
+    from khepmj.world import world
 
     before = dict(world.ROBOT_MODELS)
     planar_variants.planar_world("empty", {"servo_kv": 3}, tmp_path)

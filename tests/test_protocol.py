@@ -1,8 +1,8 @@
 import numpy as np
 
-from khepmj.controller import GENOME_LENGTH
-from khepmj.protocol import success_rate, test_jobs, test_points
-from khepmj.simulator import BatchSimulator
+from khepmj.sim.controller import GENOME_LENGTH
+from khepmj.sim.protocol import success_rate, test_jobs, test_points
+from khepmj.sim.simulator import BatchSimulator
 
 
 def test_grid_is_in_free_space_and_deterministic(corner_world):

@@ -13,11 +13,11 @@ import pytest
 
 ray = pytest.importorskip("ray")  # only a guard for machines without the `ray` extra
 
-from khepmj.backends import LocalBackend, SimulatorSettings  # noqa: E402
-from khepmj.controller import GENOME_LENGTH  # noqa: E402
+from khepmj.backends.local import LocalBackend, SimulatorSettings  # noqa: E402
+from khepmj.backends.ray import RayBackend  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
-from khepmj.ray_backend import RayBackend  # noqa: E402
-from khepmj.simulator import Jobs  # noqa: E402
+from khepmj.sim.controller import GENOME_LENGTH  # noqa: E402
+from khepmj.sim.simulator import Jobs  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 SETTINGS = SimulatorSettings("corner", max_steps=100)

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 from cli import one_line_error
 
-from khepmj import render
-from khepmj.controller import GENOME_LENGTH, N_HIDDEN, N_INPUTS
 from khepmj.errors import KhepmjError
-from khepmj.simulator import BatchSimulator
+from khepmj.sim.controller import GENOME_LENGTH, N_HIDDEN, N_INPUTS
+from khepmj.sim.simulator import BatchSimulator
+from khepmj.viz import render
 
 ROOT = Path(__file__).resolve().parent.parent
 SCRIPT = ROOT / "scripts" / "render.py"

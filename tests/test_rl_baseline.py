@@ -63,8 +63,8 @@ def test_bad_input_one_line_exit_2(tmp_path, args, needle):
 @pytest.mark.skipif(not HAVE_RL, reason="the [rl] extra (torch) is not installed; test_tiny_budget_end_to_end "
                     "checks the one-line refusal there")
 def test_a_stopped_run_resumes_to_the_same_policy(tmp_path):
-    from khepmj import rl
-    from khepmj.world import World
+    from khepmj.rl import ppo as rl
+    from khepmj.world.world import World
 
     settings = {"budget": 768, "policy": "mlp17", "seed": 3, "envs": 4, "rollout_steps": 64, "reward": "shaped",
                 "max_steps": 60, "trials": 1, "curve_points": 3}
@@ -90,8 +90,8 @@ def test_a_stopped_run_resumes_to_the_same_policy(tmp_path):
 def test_runs_of_neighbouring_seeds_draw_other_episodes(tmp_path, monkeypatch):
     """Robot i of a vector env seeded s starts from s + i: seeds 0 and 1 must not hand their runs the same
     robots' episodes shifted by one."""
-    from khepmj import rl
-    from khepmj.world import World
+    from khepmj.rl import ppo as rl
+    from khepmj.world.world import World
 
     seen = {}
     real_reset = rl.KheperaVectorEnv.reset

@@ -1,4 +1,4 @@
-"""The RL comparison's report (khepmj.rl_report): which curve point and which generation stand at a mark."""
+"""The RL comparison's report (khepmj.rl.report): which curve point and which generation stand at a mark."""
 
 import json
 import subprocess
@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from khepmj.errors import KhepmjError
-from khepmj.rl_report import ppo_at, rows, write_report
+from khepmj.rl.report import ppo_at, rows, write_report
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from khepmj import controller, sensors
-from khepmj.simulator import BatchSimulator, Jobs, LockstepBatch
+from khepmj.sim import controller
+from khepmj.sim.simulator import BatchSimulator, Jobs, LockstepBatch
+from khepmj.world import sensors
 
 
 def _readings(world, x, y, heading, noisy=False, step=0):
@@ -83,7 +84,7 @@ def test_light_noise_is_5_percent(model_empty_world):
 
 
 def test_occlusion_is_a_switch(tmp_path):
-    from khepmj.world import ARENA_DIR, World
+    from khepmj.world.world import ARENA_DIR, World
 
     # the empty arena with a thin wall between the robot and the lamp (at 800, 800 mm)
     text = (ARENA_DIR / "empty.xml").read_text().replace(

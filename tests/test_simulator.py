@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from outcomes import assert_same_outcomes
 
-from khepmj.controller import GENOME_LENGTH
 from khepmj.errors import KhepmjError
-from khepmj.simulator import BatchSimulator, Jobs
+from khepmj.sim.controller import GENOME_LENGTH
+from khepmj.sim.simulator import BatchSimulator, Jobs
 
 
 def _jobs(world, rng, n):
@@ -65,7 +65,7 @@ def test_rollout_cut_anywhere_equals_one_rollout(corner_world, rng):
     import mujoco
     from mujoco import rollout
 
-    from khepmj import motion
+    from khepmj.world import motion
 
     m = corner_world.model
     pts = corner_world.sample_free(rng, 20)
@@ -99,8 +99,8 @@ def test_native_loop_is_the_numpy_loop(arena, noise, model, rng, monkeypatch):
     """The C loop and the numpy loop give the same outcomes and paths, bit for bit, on each model
     (the C loop casting its own rays where they can see something, the numpy loop reading
     MuJoCo's rangefinders)."""
-    from khepmj import simulator
-    from khepmj.world import World
+    from khepmj.sim import simulator
+    from khepmj.world.world import World
 
     monkeypatch.setattr(simulator, "NATIVE_CHUNK_JOBS", 16)  # several native calls per batch
 
@@ -120,7 +120,7 @@ def test_native_loop_is_the_numpy_loop(arena, noise, model, rng, monkeypatch):
 
 
 def test_without_a_compiler_the_numpy_loop_runs(corner_world, monkeypatch, capfd):
-    from khepmj import native
+    from khepmj.sim import native
 
     monkeypatch.setattr(native, "_loaded", None)
     monkeypatch.setattr(native, "_warned", False)
@@ -138,7 +138,7 @@ def test_without_a_compiler_the_numpy_loop_runs(corner_world, monkeypatch, capfd
 
 
 def test_a_cached_build_that_does_not_load_is_rebuilt(tmp_path, monkeypatch):
-    from khepmj import native
+    from khepmj.sim import native
 
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     monkeypatch.setattr(native, "_loaded", None)
@@ -152,7 +152,7 @@ def test_a_cached_build_that_does_not_load_is_rebuilt(tmp_path, monkeypatch):
 def test_skipped_rays_read_what_cast_rays_read(model, rng):
     """The C loop leaves uncast the rays that cannot reach an obstacle within the IR range: the
     same paths as casting every ray, and as MuJoCo's own rangefinders, near and far from walls."""
-    from khepmj.world import World
+    from khepmj.world.world import World
 
     world = World("corner", model=model)
     genomes = rng.normal(0, 1, (40, GENOME_LENGTH))

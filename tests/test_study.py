@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 from cli import one_line_error
 
-from khepmj import stats
-from khepmj.fingerprint import fingerprint
+from khepmj.sim.fingerprint import fingerprint
+from khepmj.study import stats
 
 ROOT = Path(__file__).resolve().parent.parent
 STUDY = [sys.executable, str(ROOT / "scripts" / "study.py")]
@@ -132,7 +132,7 @@ def test_where_the_runs_fail_from_the_cells(study):
 
 
 def test_success_near_the_last_patterns_against_elsewhere():
-    from khepmj.study_report import near_patterns_gap, others_mean
+    from khepmj.study.report import near_patterns_gap, others_mean
 
     points = np.array([[50.0, 50.0, 0.0], [150.0, 50.0, 0.0], [850.0, 850.0, 0.0], [950.0, 850.0, 0.0]])
     cell = {"points": points, "per_point": np.array([2.0, 4.0, 10.0, 8.0]), "test_trials": 10,
@@ -237,10 +237,10 @@ def test_mann_whitney():
 
 def test_a_study_simulates_the_robot_its_config_names(tmp_path):
     """world.model=planar: the cells, their test and the fingerprint all use the planar robot, not the default."""
-    from khepmj.protocol import success_rate
-    from khepmj.runs import RunDir
-    from khepmj.simulator import BatchSimulator
-    from khepmj.world import World
+    from khepmj.evolution.runs import RunDir
+    from khepmj.sim.protocol import success_rate
+    from khepmj.sim.simulator import BatchSimulator
+    from khepmj.world.world import World
 
     out = tmp_path / "planar"
     args = _with("--methods", "2")
@@ -289,7 +289,7 @@ def _cells(rates: dict) -> list:
 
 
 def test_methods_9_and_10_are_judged_against_method_8():
-    from khepmj import study_report
+    from khepmj.study import report as study_report
 
     cells = _cells({8: [0.60, 0.62, 0.65, 0.58, 0.61], 9: [0.91, 0.95, 0.93, 0.97, 0.92], 10: [0.5, 0.7, 0.6]})
     claims = study_report.claim_rows(cells)
@@ -332,7 +332,7 @@ def test_detectable_difference_has_the_power_it_claims():
         # more runs detect less; the same runs give the same figure
         assert stats.detectable_difference(np.r_[x, x], np.r_[y, y]) < d == stats.detectable_difference(x, y)
     assert stats.detectable_difference([1.0, 2.0], [0.0, 1.0]) == np.inf  # 2 vs 2: p is never below 1/6
-    from khepmj import study_report
+    from khepmj.study import report as study_report
     assert study_report._detectable(np.inf) == "none" and study_report._detectable(20.954) == "20.95"
     assert np.isnan(stats.detectable_difference([1.0], [0.0, 1.0]))
     assert np.isnan(stats.detectable_difference([3.0] * 4, [3.0] * 4))  # no spread: no estimate

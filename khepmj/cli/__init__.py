@@ -1,0 +1,1 @@
+"""The `khepmj` command: one module per subcommand, each thin over the Python API."""

@@ -1,0 +1,133 @@
+"""A Gymnasium environment: khepmj.envs.dm's KheperaEnv (the evaluator's own stepping) behind Gymnasium's API.
+
+Observation: a Box of the 16 readings the MLP sees, scaled as `controller.inputs` scales them
+(8 IR counts / 1023, then 8 lights as (500 - light) / 450), float64 so that a genome fed these
+numbers acts exactly as in the evaluator; pose=True appends x mm, y mm, heading rad. Action:
+Discrete(4) in the paper's order (0 forward, 1 back, 2 turn right, 3 turn left). Rewards and
+episode ends are KheperaEnv's: terminated at the goal, truncated after max_steps. A step where
+the physics blows up (MuJoCo reset the simulation) truncates the episode with reward 0 and
+info["unstable"] = True, so that a long training run goes on. Seeding: reset(seed=...) seeds
+self.np_random, from which each episode's start and noise seed are drawn.
+
+Importing this module registers "khepmj/Khepera-v0" (and its vector form, khepmj.envs.vector)
+with Gymnasium and does nothing else; `gymnasium.make("khepmj.envs.gym:khepmj/Khepera-v0")`
+imports it on the way.
+"""
+
+import os
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from khepmj.envs.dm import KheperaEnv, observation_specs
+from khepmj.errors import KhepmjError
+from khepmj.fitness import MAX_STEPS
+from khepmj.sim import controller
+from khepmj.sim.simulator import GOAL_RADIUS_MM
+from khepmj.world import motion, sensors
+from khepmj.world.world import N_SENSORS, World
+
+ENV_ID = "khepmj/Khepera-v0"
+N_READINGS = 2 * N_SENSORS
+
+
+def register() -> None:
+    """Register ENV_ID (and its vector entry point) once; the packaging entry point's target too."""
+    if ENV_ID not in gym.registry:
+        gym.register(ENV_ID, entry_point="khepmj.envs.gym:KheperaGymEnv",
+                     vector_entry_point="khepmj.envs.vector:KheperaVectorEnv")
+
+
+def observation_space(world: World, noise: bool, pose: bool) -> spaces.Box:
+    """The readings' Box (16,), or (19,) with the pose, in the units `observe` gives."""
+    light_lo, light_hi = sensors.LIGHT_MIN, sensors.LIGHT_DARK
+    if noise:  # the light noise multiplies by 0.95..1.05
+        light_lo, light_hi = light_lo * 0.95, light_hi * 1.05
+    lo = [0.0] * N_SENSORS + [(500.0 - light_hi) / 450.0] * N_SENSORS
+    hi = [sensors.IR_MAX / 1023.0] * N_SENSORS + [(500.0 - light_lo) / 450.0] * N_SENSORS
+    if pose:
+        spec = observation_specs(world, noise)["pose"]
+        lo, hi = lo + list(spec.minimum), hi + list(spec.maximum)
+    return spaces.Box(np.array(lo), np.array(hi), dtype=np.float64)
+
+
+def observe(ir: np.ndarray, light: np.ndarray, pose: np.ndarray | None) -> np.ndarray:
+    """(B, 16) network inputs without the bias (exactly controller.inputs'), then the pose (B, 3) if given."""
+    readings = controller.inputs(ir, light)[:, :N_READINGS]
+    return readings if pose is None else np.concatenate([readings, pose], axis=1)
+
+
+class KheperaGymEnv(gym.Env):
+    """One Khepera in `arena` (a name in arena/, a path, or a World) as a gymnasium.Env.
+
+    start: (x mm, y mm, heading rad) for every episode, or None to draw it from free space.
+    reward: 'fitness' (the paper's, at the last step) or 'shaped' (khepmj.envs.dm). pose: append
+    the pose to the readings. render_mode 'rgb_array' renders (height, width) top-down frames.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": round(1.0 / motion.CONTROL_PERIOD_S)}
+
+    def __init__(self, arena: str | os.PathLike | World = "paper", *, model: str = "wheeled",
+                 start: tuple[float, float, float] | None = None, reward: str = "fitness", pose: bool = False,
+                 max_steps: int = MAX_STEPS, goal_radius_mm: float = GOAL_RADIUS_MM, noise: bool = True,
+                 occlusion: bool = False, render_mode: str | None = None, width: int = 320, height: int = 240):
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise KhepmjError(f"render_mode={render_mode!r} is not one of None, 'rgb_array'")
+        self._env = KheperaEnv(arena, model=model, start=start, reward=reward, max_steps=max_steps,
+                               goal_radius_mm=goal_radius_mm, noise=noise, occlusion=occlusion)
+        self._pose = bool(pose)
+        self.render_mode, self.width, self.height = render_mode, int(width), int(height)
+        self.observation_space = observation_space(self._env.world, noise, self._pose)
+        self.action_space = spaces.Discrete(4)
+        self._over = True  # no episode yet
+
+    @property
+    def dm_env(self) -> KheperaEnv:
+        """The dm_env environment underneath (its start, noise_seed, job, steps, distance_mm)."""
+        return self._env
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if options:
+            raise KhepmjError(f"reset options {sorted(options)} are not understood (this environment takes none)")
+        self._env.random = self.np_random  # each episode's start and noise seed come from Gymnasium's seeding
+        ts = self._env.reset()
+        self._over = False
+        return self._observation(ts.observation), self._info()
+
+    def step(self, action):
+        if self._over:
+            raise KhepmjError("the episode is over (or never began): call reset() first")
+        try:
+            ts = self._env.step(action)
+        except KhepmjError:
+            if not self._env.unstable:
+                raise
+            self._over = True
+            obs = self._observation({"ir": np.zeros(N_SENSORS), "light": np.full(N_SENSORS, sensors.LIGHT_DARK),
+                                     "pose": np.zeros(3)})
+            return obs, 0.0, False, True, {**self._info(), "unstable": True}
+        terminated = ts.last() and ts.discount == 0.0  # the goal; running out of steps is a truncation
+        truncated = ts.last() and not terminated
+        self._over = ts.last()
+        return self._observation(ts.observation), float(ts.reward), terminated, truncated, self._info()
+
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("render() was called without render_mode='rgb_array'; it returns None")
+            return None
+        return self._env.render(self.height, self.width)
+
+    def close(self):
+        self._env.close()
+
+    def _observation(self, obs: dict) -> np.ndarray:
+        pose = obs["pose"][None] if self._pose else None
+        return observe(obs["ir"][None], obs["light"][None], pose)[0]
+
+    def _info(self) -> dict:
+        return {"distance_mm": self._env.distance_mm, "steps": self._env.steps}
+
+
+register()

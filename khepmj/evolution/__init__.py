@@ -1,0 +1,2 @@
+"""Evolution: the paper's GA over plain arrays, evaluation patterns, the hall of fame, the methods'
+loop (coevolution) and run folders (runs)."""

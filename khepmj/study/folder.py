@@ -1,0 +1,158 @@
+"""A study's folder and its files (docs/STUDY.md): names, the definition in study.yaml, the cells.
+
+The runner (khepmj.study.grid), its progress line and its report (khepmj.study.report) all read
+a study through this module, which knows nothing of how cells are run.
+"""
+
+import json
+import re
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import yaml
+
+from khepmj import config
+from khepmj.errors import KhepmjError
+from khepmj.evolution.runs import atomic_write
+
+STUDY = "study.yaml"
+CELL = "cell.json"
+SUCCESS = "success.json"
+DEFAULT_METHODS = "1-8"
+DEFAULT_SEEDS = "0-9"
+TEST_TRIALS = 10
+TEST_SEED = 0
+# keys a --config study file may hold; the first eight define the study (recorded in study.yaml)
+DEFINITION_KEYS = ("methods", "seeds", "arena", "preset", "generations", "set", "test_trials", "test_seed")
+FILE_KEYS = DEFINITION_KEYS + ("threads", "backend", "ray_address")
+OWNED_KEYS = ("method", "seed", "arena")  # the study sets these per cell
+CELL_NAME = re.compile(r"^m(\d+)-s(\d+)$")
+
+
+@dataclass
+class Definition:
+    methods: list
+    seeds: list
+    arena: str
+    preset: str | None = None
+    generations: int | None = None
+    set: dict = field(default_factory=dict)
+    test_trials: int = TEST_TRIALS
+    test_seed: int = TEST_SEED
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    def differs(self, other: "Definition") -> str | None:
+        """The first key (but methods and seeds, which may grow) where two definitions differ."""
+        a, b = self.to_dict(), other.to_dict()
+        for key in DEFINITION_KEYS[2:]:
+            if a[key] != b[key]:
+                return key
+        return None
+
+
+def cell_name(method: int, seed: int) -> str:
+    return f"m{method}-s{seed}"
+
+
+def parse_numbers(value, flag: str, accepted: str, lo: int, hi: int | None = None) -> list:
+    """'1-8', '2,5,8', '0-3,7' or a YAML list -> sorted distinct integers within [lo, hi]."""
+    text = ",".join(map(str, value)) if isinstance(value, list) else str(value)
+    out = set()
+    for part in text.replace(" ", "").split(","):
+        m = re.fullmatch(r"(\d+)(?:-(\d+))?", part)
+        if not m or (m.group(2) is not None and int(m.group(2)) < int(m.group(1))):
+            raise KhepmjError(f"{flag} {text}: '{part}' does not parse (accepted: {accepted})")
+        out.update(range(int(m.group(1)), int(m.group(2) or m.group(1)) + 1))
+    bad = [n for n in sorted(out) if n < lo or (hi is not None and n > hi)]
+    if bad:
+        raise KhepmjError(f"{flag} {text}: no such value {bad[0]} (accepted: {accepted})")
+    return sorted(out)
+
+
+def parse_methods(value) -> list:
+    return parse_numbers(value, "--methods", "methods 1 to 10 (the paper's 1-8, and 9-10 beyond it), "
+                         "e.g. 1-8, 2,5,8 or 8-10", 1, max(config.METHODS))
+
+
+def parse_seeds(value) -> list:
+    return parse_numbers(value, "--seeds", "non-negative integers, e.g. 0-9 or 0,3,5", 0)
+
+
+def parse_sets(assignments) -> dict:
+    """--set KEY=VALUE (a list of them, or a mapping from a study file) -> {key: parsed value}, sorted."""
+    if isinstance(assignments, dict):
+        assignments = [f"{k}={json.dumps(v)}" for k, v in assignments.items()]
+    out = {}
+    for a in assignments:
+        data = config.apply_override({}, str(a))
+        for key, value in config.flatten(data).items():
+            if key in OWNED_KEYS:
+                flag = {"arena": "--arena"}.get(key, f"--{key}s")
+                raise KhepmjError(f"--set {a}: a study sets '{key}' per cell; use {flag}")
+            out[key] = value
+    return dict(sorted(out.items()))
+
+
+def read_study_file(path: Path) -> dict:
+    data = config.read_yaml(path)
+    for key in data:
+        if key not in FILE_KEYS:
+            raise KhepmjError(f"study file {path}: unknown key '{key}' (accepted: {', '.join(FILE_KEYS)})")
+    return data
+
+
+def load_definition(root: Path) -> Definition:
+    path = root / STUDY
+    data = read_study_file(path)
+    missing = [k for k in ("methods", "seeds", "arena") if k not in data]
+    if missing:
+        raise KhepmjError(f"{path}: no '{missing[0]}' (not a study definition)")
+    return Definition(parse_methods(data["methods"]), parse_seeds(data["seeds"]), str(data["arena"]),
+                      data.get("preset"), data.get("generations"), parse_sets(data.get("set") or {}),
+                      int(data.get("test_trials", TEST_TRIALS)), int(data.get("test_seed", TEST_SEED)))
+
+
+def on_calibrated_layout(d: Definition) -> bool:
+    """Whether the study runs on the default layout, the one chosen for methods 1 and 2 to land near the
+    paper's Table 1 (docs/REPRODUCTION.md): there their comparison with the paper is no test of it."""
+    from khepmj.world.world import DEFAULT_ARENA, resolve_arena
+
+    return resolve_arena(d.arena).resolve() == DEFAULT_ARENA.resolve()
+
+
+def write_definition(root: Path, d: Definition) -> None:
+    text = ("# a khepmj study (docs/STUDY.md): `python scripts/study.py --out <this folder>` resumes it,\n"
+            "# --methods/--seeds grow it, --report <this folder> rewrites its report\n")
+    atomic_write(root / STUDY, (text + yaml.safe_dump(d.to_dict(), sort_keys=False)).encode())
+
+
+def evaluations_per_generation(cfg: config.Config) -> int:
+    """Jobs one generation evaluates (the paper: 100 for the GA, 6,000 standard, 660 modified), with
+    the hall of fame's share once the archive holds `archive_sample` patterns (methods 9: 960, 10: 6,000)."""
+    n, m, co = cfg.robots.population, cfg.patterns.population, cfg.coevolution
+    if co.scheme in ("ga_fixed", "ga_random"):
+        return n
+    archive = n * co.archive_sample if co.archive_size > 0 else 0
+    if co.scheme == "standard":
+        return n * m + n * m * co.robot_repeats + archive
+    k_r, k_p = min(co.top_k, n), min(co.top_k, m)
+    return k_r * m + n * k_p * co.robot_repeats + archive
+
+
+def finished_cells(root: Path) -> list:
+    """(method, seed, path) of every cell with a success.json, sorted."""
+    cells = []
+    for p in root.iterdir() if root.is_dir() else []:
+        m = CELL_NAME.match(p.name)
+        if m and (p / SUCCESS).is_file():
+            cells.append((int(m.group(1)), int(m.group(2)), p))
+    return sorted(cells)
+
+
+def read_json(path: Path) -> dict:
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise KhepmjError(f"{path}: unreadable ({exc})") from None

@@ -1,0 +1,42 @@
+"""Figures of a run: the evolution curve (the paper's Fig. 6, 7) and the patterns (Fig. 8, 9)."""
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from khepmj.viz.pictures import draw_arena  # noqa: E402
+from khepmj.world.world import World  # noqa: E402
+
+
+def evolution_curve(log: list[dict], path: Path, title: str = "") -> None:
+    gen = np.array([int(r["generation"]) for r in log])
+    best = np.array([float(r["best_fitness"]) for r in log])
+    mean = np.array([float(r["mean_fitness"]) for r in log])
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(gen, best, label="best robot", color="C3")
+    ax.plot(gen, mean, label="population average", color="C0")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("fitness (mean per evaluation)")
+    ax.set_title(title or "evolution curve")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def patterns_figure(world: World, patterns: np.ndarray, path: Path, title: str = "") -> None:
+    """Evaluation patterns as arrows (start point and heading) on the arena."""
+    fig, ax = plt.subplots(figsize=(5.5, 5.5))
+    draw_arena(ax, world)
+    ax.quiver(patterns[:, 0], patterns[:, 1], np.cos(patterns[:, 2]), np.sin(patterns[:, 2]),
+              color="C3", scale=25, width=0.006)
+    ax.scatter(patterns[:, 0], patterns[:, 1], color="C3", s=18, zorder=3)
+    ax.set_title(title or "evaluation patterns")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
