@@ -1,92 +1,9 @@
 #!/usr/bin/env python3
-"""Turn a Khepera Simulator 2.0 `.world` file into an arena file (see docs/KS-WORLDS.md).
-
-Bricks and corks become obstacles (the bricks around the world become the arena's
-walls), lamps become lamp sites that all shine. The file's y runs down the screen;
-the arena's runs up: y_ours = 1000 - y_file. The output is checked with
-khepmj.World before it is written.
-"""
-
-import argparse
-import os
+"""`khepmj import-world`, as a script: python scripts/import_world.py lamp.world --out arena/ks-lamp.xml"""
 import sys
-import tempfile
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-
-from khepmj.cli.common import run  # noqa: E402
-from khepmj.errors import KhepmjError  # noqa: E402
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # one line and exit 2, like every other mistake
-        raise KhepmjError(f"{message} (see {self.prog} --help)")
-
-
-def _point(text: str) -> tuple[float, float]:
-    try:
-        x, y = (float(v) for v in text.split(","))
-    except ValueError:
-        raise KhepmjError(f"--lamp '{text}': give X,Y in mm in the arena's frame (y up), "
-                          "e.g. --lamp 850,850") from None
-    return x, y
-
-
-def main(argv: list[str] | None = None) -> int:
-    p = _Parser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("world", type=Path, help="the .world file")
-    p.add_argument("--out", type=Path, required=True, help="the arena file to write, e.g. arena/ks-lamp.xml")
-    p.add_argument("--goal-lamp", type=int, metavar="K",
-                   help="which of the file's lamps is the goal: 0-based, in file order (default 0); "
-                        "every lamp shines")
-    p.add_argument("--lamp", metavar="X,Y",
-                   help="put the goal lamp here, in mm in the ARENA's frame (x right, y UP, 0..1000), "
-                        "not the file's; needed for a world without a lamp (the file's lamps still shine)")
-    p.add_argument("--force", action="store_true", help="replace an existing --out")
-    args = p.parse_args(argv)
-    lamp = _point(args.lamp) if args.lamp is not None else None
-    if args.out.exists() and not args.force:
-        raise KhepmjError(f"--out {args.out}: exists; pass --force to replace it")
-    if not args.out.parent.is_dir():
-        raise KhepmjError(f"--out {args.out}: no folder {args.out.parent}")
-
-    from khepmj.world import ksworld
-
-    world = ksworld.read_world(args.world)
-    conv = ksworld.convert(world, args.out.stem, args.goal_lamp, lamp)
-    warning = conv.warning(args.world)
-    if warning:
-        print(f"warning: {warning}", file=sys.stderr)
-    _write_checked(conv.xml, args.out, args.world)
-    gx, gy = conv.lamps_mm[0]
-    print(f"wrote {args.out}: {conv.n_walls} wall bricks, {conv.n_bricks} other bricks, "
-          f"{conv.n_corks} corks, {len(conv.lamps_mm)} lamp(s), the goal at ({gx:g}, {gy:g}) mm; "
-          f"bitmap IoU {conv.bitmap_iou:.3f}")
-    return 0
-
-
-def _write_checked(xml: str, out: Path, source: Path) -> None:
-    """Write atomically, and only an arena khepmj.World accepts."""
-    from khepmj.world.world import World
-
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.stem}-", suffix=".xml", dir=out.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(xml)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; an arena is an ordinary file
-        try:
-            World(tmp)
-        except KhepmjError as exc:
-            why = str(exc).replace(tmp, str(out))
-            raise KhepmjError(f"{source}: the imported arena is refused: {why}") from None
-        os.replace(tmp, out)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-
-
-if __name__ == "__main__":
-    run(main)
+try:
+    from khepmj.cli.main import script
+except ModuleNotFoundError as exc:  # a bare checkout: the package is not installed
+    sys.exit(print(f"{exc.name} is not installed: pip install -e . (in the checkout, README)", file=sys.stderr) or 2)
+script("import-world")

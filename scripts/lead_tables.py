@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Rewrite the tables docs/REPRODUCTION.md leads with from the studies' methods.csv and claims.csv
-(khepmj/lead_tables.py).
+(research/lead_tables.py).
 
-    python scripts/lead_tables.py            # rewrite them; scripts/commit_study_cells.sh runs this
+    python scripts/lead_tables.py            # rewrite them; research/commit_study_cells.sh runs this
     python scripts/lead_tables.py --check    # exit 1 if the page is behind the studies, changing nothing
 """
 

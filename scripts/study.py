@@ -1,61 +1,9 @@
 #!/usr/bin/env python3
-"""Many runs: a grid of methods x seeds on one arena, each cell a run folder with its success rate.
-
-    python scripts/study.py --methods 1-8 --seeds 0-9 --arena open --out studies/open
-    python scripts/study.py --out studies/open            # resume (or the same command again)
-    python scripts/study.py --report studies/open         # rewrite report.md, summary.csv, figures
-"""
-
-import argparse
+"""`khepmj study`, as a script: python scripts/study.py --out studies/NAME"""
 import sys
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-
-from khepmj.cli.common import run  # noqa: E402
-
-
-def parse(argv=None):
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--out", type=Path, help="the study folder, e.g. studies/NAME (new, empty, or a study)")
-    p.add_argument("--report", type=Path, metavar="DIR", help="only write the report of the study DIR")
-    p.add_argument("--methods", help="1-10, e.g. 1-8, 2,5,8 or 8-10 (new study: 1-8; existing: its own)")
-    p.add_argument("--seeds", help="e.g. 0-9 or 0,3 (new study: 0-9; existing: its own)")
-    p.add_argument("--arena", help="arena file or name (default arena/paper.xml)")
-    p.add_argument("--config", type=Path, help="a study file holding these keys (methods, seeds, arena, preset, "
-                   "generations, set, test_trials, threads, backend, ray_address); flags override it")
-    p.add_argument("--preset", help="quick: 8 generations, 30 robots, 8 patterns, 400 steps")
-    p.add_argument("--generations", type=int)
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a run's config key, as for coevolve.py (repeatable)")
-    p.add_argument("--test-trials", type=int, help="trials from each of the 100 test points (paper and default: 10)")
-    p.add_argument("--threads", type=int, help="cores to use (default all)")
-    p.add_argument("--backend", choices=["local", "ray"])
-    p.add_argument("--ray-address", help="auto or HOST:PORT of a running Ray cluster")
-    p.add_argument("--no-progress", action="store_true")
-    return p.parse_args(argv)
-
-
-def main(argv=None):
-    args = parse(argv)
-    from khepmj.errors import KhepmjError
-
-    if args.report is not None:
-        if args.out is not None:
-            raise KhepmjError("--report DIR writes a report only: give it without --out")
-        from khepmj.study.report import write_report
-
-        print(write_report(args.report))
-        return 0
-    if args.out is None:
-        raise KhepmjError("--out is needed: the study folder, e.g. --out studies/NAME (or --report DIR)")
-    from khepmj.study import grid as study
-
-    opts = study.Options(args.out, args.methods, args.seeds, args.arena, list(args.set), args.preset,
-                         args.generations, args.test_trials, args.config, args.threads, args.backend,
-                         args.ray_address, progress=not args.no_progress)
-    return study.run(opts)
-
-
-if __name__ == "__main__":
-    run(main)
+try:
+    from khepmj.cli.main import script
+except ModuleNotFoundError as exc:  # a bare checkout: the package is not installed
+    sys.exit(print(f"{exc.name} is not installed: pip install -e . (in the checkout, README)", file=sys.stderr) or 2)
+script("study")

@@ -1,5 +1,6 @@
 """What every command line shares: one clear line and exit code 2 for a user's mistake."""
 
+import argparse
 import os
 import sys
 
@@ -7,6 +8,21 @@ from khepmj.errors import KhepmjError
 
 # MuJoCo's GLFW import warns about a missing display on every headless machine
 os.environ.setdefault("PYGLFW_PREVIEW", "1")
+
+
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """The description as written, and each option's default where it has one (`--help` shows them)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if action.default not in (None, False, [], argparse.SUPPRESS) and "default" not in text:
+            text += " (default: %(default)s)"
+        return text
+
+
+def parser(command: str, doc: str | None) -> argparse.ArgumentParser:
+    """A subcommand's parser: `khepmj COMMAND`, its module's docstring as the description."""
+    return argparse.ArgumentParser(prog=f"khepmj {command}", description=doc, formatter_class=HelpFormatter)
 
 
 def run(main) -> None:

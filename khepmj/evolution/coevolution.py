@@ -20,7 +20,7 @@ sharing), F_MAX the highest fitness a robot can score in max_steps (148 at the p
 A job whose physics blew up (Outcomes.unstable) has fitness NaN: it is counted in the
 log's `unstable` column and left out of every sum and mean.
 
-Methods 9 and 10 (docs/MODEL.md, khepmj/hall_of_fame.py) select patterns by competitive
+Methods 9 and 10 (docs/MODEL.md, khepmj/evolution/hall_of_fame.py) select patterns by competitive
 shared fitness instead (ties broken by the score above) and keep a hall of fame: every robot
 is also evaluated once on a sample of past patterns that defeated the best robot.
 """

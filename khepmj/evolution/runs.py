@@ -15,7 +15,7 @@ import numpy as np
 import yaml
 
 from khepmj.errors import KhepmjError
-from khepmj.evolution.coevolution import LOG_COLUMNS, Evolution, Generation, State, initial_state
+from khepmj.evolution.coevolution import LOG_COLUMNS, Generation, State, initial_state
 
 CONFIG = "config.yaml"
 LOG = "log.csv"
@@ -161,13 +161,3 @@ def open_state(rundir: RunDir, cfg, world) -> State:
     rundir.truncate(state.generation)
     return state
 
-
-def evolve(cfg, world, rundir: RunDir, state: State, evaluate, on_generation=None) -> State:
-    """Generations up to cfg.generations, each saved before the next starts; on_generation(row) after each."""
-    evolution = Evolution(cfg, world, evaluate)
-    while state.generation < cfg.generations:
-        state, gen = evolution.step(state)
-        rundir.save(state, gen)
-        if on_generation is not None:
-            on_generation(gen.row)
-    return state

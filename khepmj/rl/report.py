@@ -1,8 +1,8 @@
 """The RL comparison's report (issue 19): PPO beside methods 2 and 8 at equal environment steps.
 
-Read from the JSON that `scripts/rl_study.sh` leaves in its folder alone: each finished PPO run's
+Read from the JSON that `research/rl_study.sh` leaves in its folder alone: each finished PPO run's
 result.json (`ppo-<policy>-s<seed>/`, its learning curve tested every million steps) and each
-replayed evolution run's steps.json (`m<method>-s<seed>/`, `scripts/env_steps.py`). Writes
+replayed evolution run's steps.json (`m<method>-s<seed>/`, `research/env_steps.py`). Writes
 report.md, summary.csv and curve.png; like a study's report, report.md and summary.csv depend on
 nothing but those files, so regenerating them gives the same bytes.
 """
@@ -46,7 +46,7 @@ def rows(folder: Path) -> list[dict]:
             out += _rows_of(d)
         except (KeyError, TypeError, IndexError) as e:
             raise KhepmjError(f"{d}: its JSON lacks {e} (not written by scripts/rl_baseline.py or "
-                              "scripts/env_steps.py?)") from None
+                              "research/env_steps.py?)") from None
     return out
 
 
@@ -117,7 +117,7 @@ def write_report(folder: Path) -> Path:
     """Write report.md, summary.csv and curve.png into `folder`; return report.md's path."""
     folder = Path(folder)
     if not folder.is_dir():
-        raise KhepmjError(f"{folder}: no such folder (the RL comparison's output, scripts/rl_study.sh)")
+        raise KhepmjError(f"{folder}: no such folder (the RL comparison's output, research/rl_study.sh)")
     table = rows(folder)
     if not table:
         raise KhepmjError(f"{folder}: no finished PPO run (ppo-*/result.json) and no replay (m*-s*/steps.json)")

@@ -3,7 +3,7 @@
 // (same sensor models, noise stream, actions and wheel commands; a reading or an MLP sum
 // may differ from numpy's in its last bit, which changes an action only at a tie: see
 // docs/MODEL.md), so that MuJoCo's own thread pool (mjb_apply) runs whole episodes with
-// no Python between control steps. Built and loaded by khepmj/native.py.
+// no Python between control steps. Built and loaded by khepmj/sim/native.py.
 
 #include <math.h>
 #include <stdint.h>
@@ -35,7 +35,7 @@ typedef struct {
   const double* lamps_mm;          // (nlamp, 2)
   double goal_mm[2];
   const double* job_lamps_mm;      // (n, nlamp, 2): each simulation's own lamps, the goal first; or NULL
-  // sensor and motor models (khepmj/sensors.py, khepmj/motion.py)
+  // sensor and motor models (khepmj/world/sensors.py, khepmj/world/motion.py)
   int n_ir_edges;
   double ir_edges_mm[MAX_IR_EDGES];      // the IR step curve: counts[i] for edges[i-1] < d <= edges[i]
   double ir_counts[MAX_IR_EDGES + 1];

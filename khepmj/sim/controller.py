@@ -6,7 +6,7 @@ Hidden: 17 sigmoid units fed by the 17 inputs. Outputs: 2 sigmoid units fed by
 the 17 hidden units. A genome is the flat vector [W_in (17 x 17, input-major),
 W_out (17 x 2, hidden-major)]: GENOME_LENGTH = 323 weights; the paper's single
 bias input is the only bias.
-The evaluator's native loop (khepmj/closed_loop.c) mirrors this module: change both
+The evaluator's native loop (khepmj/sim/closed_loop.c) mirrors this module: change both
 (tests/test_simulator.py checks that both give the same outcomes and paths, bit for bit).
 """
 

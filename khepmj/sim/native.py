@@ -1,4 +1,4 @@
-"""The evaluator's closed loop in C (khepmj/closed_loop.c), built on first use.
+"""The evaluator's closed loop in C (khepmj/sim/closed_loop.c), built on first use.
 
 Between two control steps the numpy lockstep loop costs about a third of a physics
 step per robot (numpy, and the batch's state copies); written per robot in C and run by

@@ -1,6 +1,6 @@
 """Closed-loop batched evaluation: many robots, each stopped at the goal or at max_steps.
 
-Two loops give the same answers. The native loop (khepmj/closed_loop.c, built by
+Two loops give the same answers. The native loop (khepmj/sim/closed_loop.c, built by
 khepmj.sim.native) runs each robot's whole episode in C, sensors and MLP included, on
 MuJoCo's thread pool: no Python between control steps. The numpy loop, used where
 no C compiler is found, with the occlusion switch, and by khepmj.envs.dm, steps all robots

@@ -105,7 +105,7 @@ def patterns_figure(path: Path, d, cells: list) -> str:
 def points_figure(path: Path, d, cells: list) -> str | None:
     """A panel per method: the arena with each test start coloured by its share of the method's trials that
     reached the goal (all runs together), ticked with its heading."""
-    from khepmj.study.report import start_point_shares
+    from khepmj.study.folder import start_point_shares
     from khepmj.world.world import World
 
     found = {m: start_point_shares(cells, m) for m in sorted({c["method"] for c in cells})}

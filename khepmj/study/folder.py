@@ -9,6 +9,7 @@ import re
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from khepmj import config
@@ -156,3 +157,12 @@ def read_json(path: Path) -> dict:
         return json.loads(path.read_text())
     except (OSError, ValueError) as exc:
         raise KhepmjError(f"{path}: unreadable ({exc})") from None
+
+
+def start_point_shares(cells: list, method: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """(points (P, 3), shares (runs, P)): each run's share of trials reaching the goal from each test start,
+    for the runs of a method that share one set of start points (None if they do not)."""
+    mine = [c for c in cells if c["method"] == method and c["test_trials"] > 0 and len(c["per_point"])]
+    if not mine or any(not np.array_equal(c["points"], mine[0]["points"]) for c in mine):
+        return None
+    return mine[0]["points"], np.array([c["per_point"] / c["test_trials"] for c in mine])

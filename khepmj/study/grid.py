@@ -22,7 +22,8 @@ from pathlib import Path
 
 from khepmj import config
 from khepmj.errors import KhepmjError
-from khepmj.evolution.runs import LOG, RunDir, atomic_write, evolve, open_state
+from khepmj.evolution.api import run_generations
+from khepmj.evolution.runs import LOG, RunDir, atomic_write, open_state
 from khepmj.resources import checkout_root
 from khepmj.study.folder import (  # noqa: F401 (the study's names, also for callers of khepmj.study.grid)
     CELL,
@@ -157,8 +158,9 @@ def run(opts: Options) -> int:
     ev = {m: config.flatten(asdict(c.evaluation)) for m, c in configs.items()}
     if any(e != ev[methods[0]] for e in ev.values()):
         raise KhepmjError("the methods' configs differ in 'evaluation': a study runs one evaluation for all")
-    from khepmj.backends.local import SimulatorSettings, make_backend
+    from khepmj.backends.local import make_backend
     from khepmj.sim.fingerprint import of_run
+    from khepmj.sim.from_config import settings_for
     from khepmj.study.progress import Progress
     from khepmj.study.report import write_report
 
@@ -167,7 +169,6 @@ def run(opts: Options) -> int:
         raise KhepmjError("the methods' configs differ in 'world.model': a study runs one robot model for all")
     cfg0 = configs[methods[0]]
     world = World(d.arena, model=cfg0.world.model)  # the cells, their test and the fingerprint: the config's robot
-    e = cfg0.evaluation
     fp = of_run(world, cfg0)
     root = Path(opts.out)
     for _, _, path in finished_cells(root):
@@ -181,8 +182,7 @@ def run(opts: Options) -> int:
     if not (root / ".gitignore").exists():
         # a finished cell needs no checkpoint (250 kB at the paper's sizes); an unfinished one without it restarts
         atomic_write(root / ".gitignore", b"*/checkpoint.npz\n.*.tmp/\n")
-    settings = SimulatorSettings(str(world.arena_path), e.max_steps, e.goal_radius_mm, e.noise, e.occlusion,
-                                 model=world.robot_model)
+    settings = settings_for(cfg0, world.arena_path)
     backend = make_backend(cfg0.run.backend, settings, cfg0.run.threads, cfg0.run.ray_address, world,
                            cfg0.run.ray_actors)
     loop = getattr(getattr(backend, "simulator", None), "loop", backend.name)
@@ -229,7 +229,7 @@ def run_cell(root: Path, cfg: config.Config, d: Definition, world: World, backen
     check_cell(rundir, cfg, prov["fingerprint"])
     state = open_state(rundir, cfg, world)
     progress.start(name, state.generation, cfg.generations)
-    state = evolve(cfg, world, rundir, state, backend.evaluate, progress.generation)
+    state = run_generations(cfg, world, state, backend.evaluate, rundir, progress.generation)
     t1 = time.perf_counter()
     res = success_rate(rundir.best_genome(), world, d.test_trials, d.test_seed, evaluate=backend.evaluate)
     res = {"success_rate": res["success_rate"], "trials": res["trials"], "test_seed": d.test_seed,

@@ -16,7 +16,16 @@ from khepmj.errors import KhepmjError
 from khepmj.evolution.patterns import distances_mm, pairwise_mm
 from khepmj.evolution.runs import RunDir, atomic_write
 from khepmj.study import stats
-from khepmj.study.folder import CELL, STUDY, SUCCESS, finished_cells, load_definition, on_calibrated_layout, read_json
+from khepmj.study.folder import (
+    CELL,
+    STUDY,
+    SUCCESS,
+    finished_cells,
+    load_definition,
+    on_calibrated_layout,
+    read_json,
+    start_point_shares,
+)
 from khepmj.study.paper_results import NAMES, PAPER
 
 SHARP_DROP = 0.2  # a generation whose population mean fitness falls more than 20 % below the previous one
@@ -279,15 +288,6 @@ def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: l
     if pictures:
         out += ["", "## Figures", ""] + [f"![{alt}]({file})" for file, alt in pictures]
     return "\n".join(out) + "\n"
-
-
-def start_point_shares(cells: list, method: int) -> tuple[np.ndarray, np.ndarray] | None:
-    """(points (P, 3), shares (runs, P)): each run's share of trials reaching the goal from each test start,
-    for the runs of a method that share one set of start points (None if they do not)."""
-    mine = [c for c in cells if c["method"] == method and c["test_trials"] > 0 and len(c["per_point"])]
-    if not mine or any(not np.array_equal(c["points"], mine[0]["points"]) for c in mine):
-        return None
-    return mine[0]["points"], np.array([c["per_point"] / c["test_trials"] for c in mine])
 
 
 def _where_they_fail(methods: list, cells: list) -> list:

@@ -6,7 +6,7 @@ the sensor (derived below from its table: 1023 out to 30 mm, then 770, 280, 40, 
 nothing beyond 58 mm). Ambient light: 500 in the dark, minus
 cos(1.5 * angle) * (250 - d) / 250 * 450 for every lamp within 250 mm and 60 degrees of
 the sensor axis, clamped at 50. Noise as in that simulator.
-The evaluator's native loop (khepmj/closed_loop.c) mirrors this module: change both
+The evaluator's native loop (khepmj/sim/closed_loop.c) mirrors this module: change both
 (tests/test_simulator.py checks that both give the same outcomes and paths, bit for bit).
 """
 

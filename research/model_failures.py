@@ -36,8 +36,8 @@ Eight measurements, all but the fourth and seventh noise-free so that only the p
    TURN_STEPS steps of "turn left", after PRESS_STEPS steps driving square into a wall, and from rest
    on the open floor. Does a robot pressed into a wall turn off it as it turns in the open?
 
-    python scripts/model_failures.py studies/paper --method 2 --json docs/model-failures.json
-    python scripts/model_failures.py --variant motor_limit=0.0015 --variant chassis_height_mm=6.5,wall_friction=0
+    python research/model_failures.py studies/paper --method 2 --json docs/model-failures.json
+    python research/model_failures.py --variant motor_limit=0.0015 --variant chassis_height_mm=6.5,wall_friction=0
 """
 
 import argparse

@@ -1,4 +1,4 @@
-"""scripts/planar_variants.py: a variant changes what it names and nothing else; bad input is refused."""
+"""research/planar_variants.py: a variant changes what it names and nothing else; bad input is refused."""
 
 import subprocess
 import sys
@@ -9,8 +9,8 @@ import numpy as np
 
 from khepmj.world.world import ROBOT_PREFIX, World
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "scripts"))
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "research"))
 
 import planar_variants  # noqa: E402
 
@@ -73,7 +73,7 @@ def test_bad_input_is_refused_in_one_line(tmp_path):
             ([str(tmp_path), "--variant", "servo_force=big"], "--variant servo_force=big: servo_force must be a "
              "number, got 'big'"),
             ([str(tmp_path), "--trials", "0"], "--trials 0: give 1 or more")):
-        r = subprocess.run([sys.executable, str(ROOT / "scripts" / "planar_variants.py"), *args],
+        r = subprocess.run([sys.executable, str(ROOT / "research" / "planar_variants.py"), *args],
                            capture_output=True, text=True, cwd=ROOT)
         assert r.returncode == 2 and "Traceback" not in r.stderr
         assert r.stderr.strip().splitlines() == [f"error: {line}"], r.stderr

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Control (environment) steps an evolution run took, counted by replaying it, and its best at step marks.
 
-    python scripts/env_steps.py studies/paper-planar/m2-s0 --marks 5M 20M --json m2-s0-steps.json
+    python research/env_steps.py studies/paper-planar/m2-s0 --marks 5M 20M --json m2-s0-steps.json
 
 log.csv records evaluations, not steps (a robot that reaches the lamp stops early), so the run
 is replayed from its config.yaml (same seed and config, same numbers: ARCHITECTURE.md) with

@@ -1,4 +1,4 @@
-"""scripts/model_failures.py: the wall probe's finding (docs/MODEL.md) and its bad input."""
+"""research/model_failures.py: the wall probe's finding (docs/MODEL.md) and its bad input."""
 
 import subprocess
 import sys
@@ -10,8 +10,8 @@ import pytest
 
 from khepmj.world.world import ROBOT_PREFIX
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "scripts"))
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "research"))
 
 import model_failures  # noqa: E402
 
@@ -25,7 +25,7 @@ def test_backed_into_a_wall_wheels_settle_past_the_perpendicular_the_planar_base
 
 
 def test_a_folder_without_cells_is_refused_in_one_line(tmp_path):
-    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "model_failures.py"), str(tmp_path)],
+    r = subprocess.run([sys.executable, str(ROOT / "research" / "model_failures.py"), str(tmp_path)],
                        capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert r.stderr.strip().splitlines() == [f"error: {tmp_path}: no finished cells of method 2 (m2-sK with "
@@ -113,7 +113,7 @@ def test_bad_variants_are_refused_in_one_line():
             (["--variant", "wall_friction=high"], "--variant wall_friction=high: wall_friction must be a number, "
              "got 'high'"),
             ([], "give a study folder, --variant, or both")):
-        r = subprocess.run([sys.executable, str(ROOT / "scripts" / "model_failures.py"), *args],
+        r = subprocess.run([sys.executable, str(ROOT / "research" / "model_failures.py"), *args],
                            capture_output=True, text=True, cwd=ROOT)
         assert r.returncode == 2 and "Traceback" not in r.stderr
         assert r.stderr.strip().splitlines() == [f"error: {line}"], r.stderr
@@ -179,7 +179,7 @@ def test_an_episode_that_ends_without_moving_is_stuck_and_its_pose_is_read_again
 
 
 def test_bad_trials_are_refused_in_one_line(tmp_path):
-    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "model_failures.py"), str(tmp_path), "--trials", "0"],
+    r = subprocess.run([sys.executable, str(ROOT / "research" / "model_failures.py"), str(tmp_path), "--trials", "0"],
                        capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2 and r.stderr.strip().splitlines() == ["error: --trials 0: give 1 or more"]
 

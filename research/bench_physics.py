@@ -9,8 +9,8 @@ the reference's bit for bit. The reference is the model as it was before issue 1
 MuJoCo's profiling timers on a clock that reads nothing; `novisual` the model without the
 robot's massless visual geoms (with `nosensor`, what the native loop runs).
 
-    python scripts/bench_physics.py                       # the wheeled model, every variant
-    python scripts/bench_physics.py --model planar base speed speed+nosensor speed+nocontact
+    python research/bench_physics.py                       # the wheeled model, every variant
+    python research/bench_physics.py --model planar base speed speed+nosensor speed+nocontact
 """
 
 import argparse

@@ -1,4 +1,4 @@
-"""scripts/model_equivalence.py: the two models it compares (--models), their summary and bad input."""
+"""research/model_equivalence.py: the two models it compares (--models), their summary and bad input."""
 
 import subprocess
 import sys
@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 from cli import one_line_error
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "scripts"))
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "research"))
 
 import model_equivalence  # noqa: E402
 
@@ -30,13 +30,13 @@ def test_the_summary_compares_the_two_models_given():
     (["wheeled", "tracked"], "--models wheeled tracked: give two different robot models of wheeled, upright, "
                              "planar")])
 def test_bad_models_are_refused_in_one_line(models, line):
-    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "model_equivalence.py"), "--models", *models,
+    r = subprocess.run([sys.executable, str(ROOT / "research" / "model_equivalence.py"), "--models", *models,
                         "--studies", str(ROOT / "studies" / "paper")], capture_output=True, text=True, cwd=ROOT)
     assert one_line_error(r) == f"error: {line}"
 
 
 def test_a_cell_evolved_on_neither_model_is_refused_in_one_line():
-    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "model_equivalence.py"), "--models", "upright",
+    r = subprocess.run([sys.executable, str(ROOT / "research" / "model_equivalence.py"), "--models", "upright",
                         "planar", "--studies", str(ROOT / "studies" / "paper"), "--methods", "2"],
                        capture_output=True, text=True, cwd=ROOT)
     assert one_line_error(r) == ("error: method 2 seed 0 was evolved on the wheeled model, not one of --models "

@@ -5,8 +5,8 @@ Each revision is exported with `git archive` into a temporary folder (the reposi
 only read) and timed in its own process, taking turns with the others round after round,
 so that the machine's load hits all alike; the figures are medians over rounds.
 
-    python scripts/bench_commits.py a2b1a52 --rounds 5     # that commit against the working tree
-    python scripts/bench_commits.py a2b1a52 --model planar  # the tree's planar model (old revisions: wheeled)
+    python research/bench_commits.py a2b1a52 --rounds 5     # that commit against the working tree
+    python research/bench_commits.py a2b1a52 --model planar  # the tree's planar model (old revisions: wheeled)
 """
 
 import argparse

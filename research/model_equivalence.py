@@ -6,22 +6,22 @@ For each method and seed, runs the same co-evolution config once on each robot m
 controller on both models
 (the paper's success rate: 100 test start points x trials), and prints a table:
 
-    python scripts/model_equivalence.py --methods 2 8 --seeds 0 1 2 \\
+    python research/model_equivalence.py --methods 2 8 --seeds 0 1 2 \\
         --set generations=20 --set robots.population=30 --set patterns.population=8 \\
         --set evaluation.max_steps=1000 --trials 2 --json equivalence.json
 
 The issue's full check (best controllers of methods 2, 5, 8 within 5 points on both models;
 10 seeds of method 2 on each model, means within each other's 95 % intervals) is
 
-    python scripts/model_equivalence.py --methods 2 5 8 --seeds 0 1 2 3 4 5 6 7 8 9 --trials 10
+    python research/model_equivalence.py --methods 2 5 8 --seeds 0 1 2 3 4 5 6 7 8 9 --trials 10
 
 (hours at the paper's sizes: docs/PERFORMANCE.md projects them). Or, from runs already made, the
 finished cells of studies on either model (each best controller tested on both, with the study's
 own test seed, so that its own model's rate is the one its success.json records):
 
-    python scripts/model_equivalence.py --studies studies/paper studies/paper-planar --methods 1 2 \\
+    python research/model_equivalence.py --studies studies/paper studies/paper-planar --methods 1 2 \\
         --trials 10 --json docs/equivalence-paper.json
-    python scripts/model_equivalence.py --models wheeled upright --studies studies/paper studies/paper-upright \\
+    python research/model_equivalence.py --models wheeled upright --studies studies/paper studies/paper-upright \\
         --methods 2 --trials 10
 """
 

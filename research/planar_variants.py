@@ -7,7 +7,7 @@ base with some of its settings changed (SETTINGS; one planar base per --variant)
 rates of controllers evolved on wheels up to their wheeled rates would be the lead for a next planar
 model; the free-space response of each variant is printed beside it (the first steps from rest).
 
-    python scripts/planar_variants.py studies/paper --method 2 --trials 10 \\
+    python research/planar_variants.py studies/paper --method 2 --trials 10 \\
         --variant lateral_force=0.2 --variant lag_s=0.01 --variant wheel_spheres=1
 """
 
@@ -21,7 +21,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
-from model_failures import action_ctrl, best_controllers, place  # noqa: E402  # scripts/model_failures.py, beside this one
+from model_failures import action_ctrl, best_controllers, place  # noqa: E402  # research/model_failures.py, beside this one
 
 from khepmj.cli.common import run, settings  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402

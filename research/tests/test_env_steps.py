@@ -1,4 +1,4 @@
-"""scripts/env_steps.py: replaying a run counts its control steps, checks the log generation by generation,
+"""research/env_steps.py: replaying a run counts its control steps, checks the log generation by generation,
 and refuses a log the replay does not give."""
 
 import csv
@@ -8,14 +8,14 @@ import subprocess
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 RUN = ["--method", "2", "--seed", "4", "--no-progress", "--generations", "4", "--set", "robots.population=10",
        "--set", "evaluation.max_steps=150", "--set", "run.grid_png=false", "--arena", "empty"]
 
 
 def script(name, *args):
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    return subprocess.run([sys.executable, str(ROOT / "scripts" / name), *args], capture_output=True, text=True,
+    return subprocess.run([sys.executable, str(ROOT / "research" / name), *args], capture_output=True, text=True,
                           env=env, cwd=ROOT, timeout=600)
 
 

@@ -3,7 +3,7 @@
 # every table balanced: each line is a resumable study command (a finished cell is skipped, a
 # stopped one continues from its checkpoint), so this whole script may be killed at any moment
 # and started again, on this machine or a fresh clone.
-#   nohup bash scripts/paper_study.sh > studies/paper_study.log 2>&1 &
+#   nohup bash research/paper_study.sh > studies/paper_study.log 2>&1 &
 # The wheeled robot (the default), because the planar one, cheaper by 2.2x, did not evolve the same:
 # 10 runs of method 2 gave 66.9 % on wheels and 47.3 % on the planar base, intervals apart
 # (docs/REPRODUCTION.md). About 58 hours of 2 cores in all, measured (docs/PERFORMANCE.md); what the issues require
@@ -19,8 +19,8 @@ study --methods 1,2,6,7,8,9 --seeds 0-9 --arena paper --out studies/paper
 study --methods 8 --seeds 0-4 --arena paper --set world.model=planar --out studies/paper-planar
 # 3. reinforcement learning beside methods 2 and 8 at equal environment steps (issue 19; about 5 h of one
 #    core, docs/REPRODUCTION.md), on the planar robot as the cells of step 2; one policy a core
-POLICIES=mlp17 bash scripts/rl_study.sh > studies/rl/mlp17.log 2>&1 &
-POLICIES=64x64 REPLAYS=0 bash scripts/rl_study.sh > studies/rl/64x64.log 2>&1 || true
+POLICIES=mlp17 bash research/rl_study.sh > studies/rl/mlp17.log 2>&1 &
+POLICIES=64x64 REPLAYS=0 bash research/rl_study.sh > studies/rl/64x64.log 2>&1 || true
 wait $! || echo "step 3 stopped (it needs the [rl] extra, README); the studies go on"
 # 4. the paper's methods of 6,000 evaluations a generation, 5 runs (about 20 h): the paper's table whole.
 #    Method 10 (beyond the paper) waits for step 6, so that issue 12's experiment is finished first.

@@ -5,7 +5,7 @@ Times the paper's test of one best controller (10 trials x the 100 start points 
 on two threads, against the same episodes split over two single-threaded processes started
 together, in turns, and prints each round and the median ratio. Pause anything else first.
 
-    python scripts/bench_lanes.py studies/paper/m10-s0 --rounds 3
+    python research/bench_lanes.py studies/paper/m10-s0 --rounds 3
 """
 
 import argparse

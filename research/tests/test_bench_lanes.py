@@ -1,11 +1,11 @@
-"""scripts/bench_lanes.py: a lane times the test of a committed cell's best controller."""
+"""research/bench_lanes.py: a lane times the test of a committed cell's best controller."""
 
 import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "scripts"))
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "research"))
 
 import bench_lanes  # noqa: E402
 

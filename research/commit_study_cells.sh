@@ -3,10 +3,27 @@
 # six small files once its success.json exists, each study's reports, the RL comparison's finished
 # runs and docs/REPRODUCTION.md's lead tables. Never checkpoint.npz, never a running cell (committing
 # one, then checking it out again, once left a log with holes).
-#   bash scripts/commit_study_cells.sh ["commit message"]
+#   bash research/commit_study_cells.sh [--from WORKTREE] ["commit message"]
+# --from: first copy the finished cells (and study.yaml) of a study running in another worktree
+# (research/layout_study.sh runs from one pinned at a commit) into this checkout.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-for s in studies/paper studies/paper-planar studies/paper-upright studies/open studies/open-planar; do
+if [ "${1:-}" = "--from" ]; then
+  from=$2
+  shift 2
+  for src in "$from"/studies/*/; do
+    s=studies/$(basename "$src")
+    [ -f "$src/study.yaml" ] || continue
+    mkdir -p "$s"
+    for f in study.yaml .gitignore; do [ ! -f "$src/$f" ] || cp "$src/$f" "$s/$f"; done
+    for cell in "$src"/m*-s*/; do
+      [ -f "$cell/success.json" ] || continue
+      mkdir -p "$s/$(basename "$cell")"
+      cp "$cell"/{best.npz,cell.json,config.yaml,log.csv,patterns.csv,success.json} "$s/$(basename "$cell")/"
+    done
+  done
+fi
+for s in studies/paper studies/paper-planar studies/paper-upright studies/open studies/open-planar studies/ks-lamp; do
   [ -d "$s" ] || continue
   # the reports first, from this checkout's code (a study started on older code writes its own older
   # form); then exactly the cells they count, so that a cell finishing meanwhile waits for the next commit
@@ -24,7 +41,7 @@ PY
     if [ -f "$s/$f" ]; then git add "$s/$f"; fi
   done
 done
-# the RL comparison (scripts/rl_study.sh): a PPO run once its result.json exists, a replay's count
+# the RL comparison (research/rl_study.sh): a PPO run once its result.json exists, a replay's count
 for r in studies/rl/ppo-*/ studies/rl/m*-s*/; do
   [ -d "$r" ] || continue
   if [ -f "$r/result.json" ]; then git add "$r"/{config.json,curve.json,result.json,model.zip}; fi

@@ -1,18 +1,18 @@
 #!/usr/bin/env bash
 # The RL comparison of docs/REPRODUCTION.md (issue 19): PPO at 20M environment steps, 3 seeds, both
 # policies, its learning curve tested every 1M steps (so 5M and 20M are exact curve points), beside
-# methods 2 and 8 at the same environment steps (counted by replaying their runs: scripts/env_steps.py).
+# methods 2 and 8 at the same environment steps (counted by replaying their runs: research/env_steps.py).
 # Resumable: run it again and every finished part is skipped, a stopped PPO run goes on from its last
 # curve point. Cost, measured 2026-12-14 on 2 shared cores: PPO trains at ~8k environment steps/s on
 # one core and each test takes ~25-30 s, so one run is ~50 min and the six ~5 hours (one core); the
 # replays, 4-8 min each (method 8 up to 20M steps) on one shared core.
-# studies/paper-planar/m*-s* are the planar cells (scripts/paper_study.sh): the replay refuses a log it does
+# studies/paper-planar/m*-s* are the planar cells (research/paper_study.sh): the replay refuses a log it does
 # not reproduce. The method 2 and 8 counts of 2026-12-14 are already in studies/rl/m*-s*/ (skipped; the
 # method 8 ones, made before their planar cells existed, are made again, checked, once those exist).
 # Needs the [rl] extra (README). Results under studies/rl/ (small JSON files; model.zip is ~100 kB), read
 # into studies/rl/report.md by scripts/rl_report.py.
 # POLICIES (default "mlp17 64x64") picks the PPO runs and REPLAYS=0 skips the replays, so that two shards
-# can share two cores: POLICIES=mlp17 bash scripts/rl_study.sh & POLICIES=64x64 REPLAYS=0 bash scripts/rl_study.sh
+# can share two cores: POLICIES=mlp17 bash research/rl_study.sh & POLICIES=64x64 REPLAYS=0 bash research/rl_study.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PYTHON=${PYTHON:-python3}
@@ -50,7 +50,7 @@ cfg, _ = config.load(method=int(sys.argv[1]), overrides=["world.model=planar", f
 open(sys.argv[3], "w").write(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
 PY
     fi
-    "$PYTHON" scripts/env_steps.py "$src" --marks 5M 20M --threads 1 --json "$cell/steps.json.tmp"
+    "$PYTHON" research/env_steps.py "$src" --marks 5M 20M --threads 1 --json "$cell/steps.json.tmp"
     mv "$cell/steps.json.tmp" "$cell/steps.json"
   done
 done

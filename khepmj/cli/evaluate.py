@@ -1,0 +1,128 @@
+"""Success rate of a run's best controller from the paper's 100 test start points.
+
+--lamps N tests N lamp positions spread over each arena's free space (the arena's own first),
+each from the 100 starts; --arena repeated tests several layouts (e.g. held out from evolution).
+The JSON then gives the rate per lamp, per arena and overall; --png draws each arena's test.
+
+SOURCE may also be a decision tree (tree.npz from scripts/explain.py): it runs in the
+evaluator's numpy loop, in the arena and robot model it was distilled in unless told.
+"""
+
+
+import json
+from pathlib import Path
+
+from khepmj.cli.common import parser as cli_parser
+from khepmj.world.motion import ROBOT_MODEL_NAMES
+
+
+def main(argv=None):
+    p = cli_parser("evaluate", __doc__)
+    p.add_argument("source", type=Path, help="a run folder, a controller .npz (key 'genome') or a tree.npz")
+    p.add_argument("--trials", type=int, default=10, help="runs from every start point (paper: 10)")
+    p.add_argument("--json", type=Path, help="also write the results here")
+    p.add_argument("--arena", action="append", help="arena file (default: the run's first); repeat it to "
+                   "test several layouts")
+    p.add_argument("--lamps", type=int, help="test N lamp positions spread over free space (the arena's own first)")
+    p.add_argument("--png", type=Path, help="also draw the test over the arena here (one file per arena when several: "
+                   "NAME-ARENA.png)")
+    p.add_argument("--model", choices=ROBOT_MODEL_NAMES, help="robot model (default: the run's world.model)")
+    p.add_argument("--seed", type=int, default=0, help="noise seed of the test")
+    p.add_argument("--threads", type=int)
+    p.add_argument("--backend", choices=["local", "ray"], default="local")
+    p.add_argument("--ray-address")
+    args = p.parse_args(argv)
+
+    import numpy as np
+
+    from khepmj.backends.local import make_backend
+    from khepmj.errors import KhepmjError
+    from khepmj.evolution.loader import load_controller, test_config
+    from khepmj.sim.from_config import settings_for
+    from khepmj.sim.layouts import load_worlds
+    from khepmj.sim.protocol import success_rate
+
+    if args.trials < 1:
+        raise KhepmjError(f"--trials {args.trials}: must be at least 1")
+    if args.lamps is not None and args.lamps < 1:
+        raise KhepmjError(f"--lamps {args.lamps}: must be at least 1 (lamp positions per arena)")
+    if args.png is not None and args.png.suffix.lower() != ".png":
+        raise KhepmjError(f"--png {args.png}: give a name ending in .png")
+    loaded = load_controller(args.source)
+    genome = loaded.controller
+    cfg = test_config(loaded, args.arena, args.model)
+    ev = cfg.evaluation
+    goal = ev.goal_radius_mm
+    worlds = load_worlds(cfg.arenas or [cfg.arena], cfg.world.model)
+    if args.lamps is not None or len(worlds) > 1:
+        return _generalisation(args, genome, worlds, cfg)
+    world = worlds[0]
+    settings = settings_for(cfg, world.arena_path)
+    backend = make_backend(args.backend, settings,
+                           args.threads, args.ray_address, world)
+    try:
+        res = success_rate(genome, world, args.trials, args.seed, evaluate=backend.evaluate, goal_radius_mm=goal)
+        if args.png:
+            _draw(args.png, world, res)
+    finally:
+        backend.close()
+    print(f"success_rate {res['success_rate']:.3f} over {args.trials} trials x 100 start points "
+          f"({world.arena_path.name})")
+    print("per trial: " + " ".join(f"{r:.2f}" for r in res["per_trial"]))
+    counts = np.array(res["per_point"]).reshape(10, 10)[::-1]
+    print("successes per start point (top row = y 950 mm):")
+    for row in counts:
+        print("  " + " ".join(f"{c:2d}" for c in row))
+    if args.json:
+        args.json.write_text(json.dumps(res, indent=1))
+    return 0
+
+
+def _generalisation(args, genome, worlds, cfg) -> int:
+    """Every arena x every lamp position x the 100 starts x trials, on one backend."""
+    import numpy as np
+
+    from khepmj.backends.local import make_backend
+    from khepmj.sim.from_config import settings_for
+    from khepmj.sim.protocol import lamp_success_rate
+
+    lamps = args.lamps or 1
+    names = [str(w.arena_path) for w in worlds]
+    cfg.arena, cfg.arenas = names[0], (names if len(worlds) > 1 else [])
+    settings, goal = settings_for(cfg), cfg.evaluation.goal_radius_mm
+    backend = make_backend(args.backend, settings, args.threads, args.ray_address, worlds)
+    results = []
+    try:
+        for a, world in enumerate(worlds):
+            def evaluate(genomes, jobs, a=a):
+                if len(worlds) > 1:
+                    jobs.arena = np.full(len(jobs), a, dtype=np.int64)
+                return backend.evaluate(genomes, jobs)
+
+            res = lamp_success_rate(genome, world, lamps, args.trials, args.seed, evaluate, goal)
+            results.append({"arena": world.arena_path.name, **res})
+            if args.png:
+                png = args.png if len(worlds) == 1 else args.png.with_name(
+                    f"{args.png.stem}-{world.arena_path.stem}.png")
+                _draw(png, world, res)
+    finally:
+        backend.close()
+    overall = float(np.mean([r["success_rate"] for r in results]))
+    print(f"success_rate {overall:.3f} over {len(worlds)} arena(s) x {lamps} lamp(s) x 100 start points x "
+          f"{args.trials} trials")
+    for r in results:
+        rates = " ".join(f"{100 * lamp['success_rate']:.0f}" for lamp in r["lamps"])
+        print(f"  {r['arena']}: {r['success_rate']:.3f}  (per lamp, %: {rates})")
+    if args.json:
+        args.json.write_text(json.dumps({"success_rate": overall, "trials": args.trials, "lamps": lamps,
+                                         "arenas": results}, indent=1))
+    return 0
+
+
+def _draw(path, world, res) -> None:
+    """The test over the arena (khepmj.viz.pictures.grid_figure), without paths."""
+    from khepmj.viz.pictures import grid_figure, save_png
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    save_png(grid_figure(world, res, []), path)
+

@@ -1,0 +1,165 @@
+"""Run one of the paper's eight methods (or 9-10 beyond it): python scripts/coevolve.py --method 5"""
+
+
+import json
+import sys
+import time
+from pathlib import Path
+
+from khepmj.cli.common import parser as cli_parser
+
+GRID_LAMPS = 5  # lamp positions of an any-goal run's grid.png (scripts/evaluate.py --lamps for more)
+
+
+def parse(argv=None):
+    p = cli_parser("evolve", __doc__)
+    p.add_argument("--method", type=int, help="1-8, as in the paper's section 5, or 9-10 beyond it "
+                   "(competitive sharing + hall of fame, docs/MODEL.md; default 5)")
+    p.add_argument("--config", type=Path, help="a config file instead of configs/methodN.yaml")
+    p.add_argument("--arena", action="append", help="arena file (default: the config's, arena/paper.xml); "
+                   "repeat it to evolve on several layouts (each pattern then picks one)")
+    p.add_argument("--generations", type=int)
+    p.add_argument("--seed", type=int)
+    p.add_argument("--out", type=Path, help="run folder (default runs/method<N>-<timestamp>)")
+    p.add_argument("--threads", type=int, help="cores to use (default all)")
+    p.add_argument("--resume", type=Path, metavar="DIR", help="continue a run from its last generation")
+    p.add_argument("--preset", help="quick: 8 generations, 30 robots, 8 patterns, 400 steps; "
+                                    "demo: method 2 at the paper's sizes on the planar robot, with a video")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override any config key, e.g. --set robots.population=50 (repeatable)")
+    p.add_argument("--backend", choices=["local", "ray"])
+    p.add_argument("--ray-address", help="auto or HOST:PORT of a running Ray cluster")
+    p.add_argument("--video", action="store_true", help="also write best.mp4 into the run folder")
+    p.add_argument("--no-progress", action="store_true")
+    return p.parse_args(argv)
+
+
+def resolve(args):
+    from khepmj import config
+    from khepmj.errors import KhepmjError
+    from khepmj.evolution.api import record_arenas
+
+    sets = list(args.set)
+    if args.arena:  # one --arena: that layout alone; several: the list (json is YAML's flow form)
+        sets += [f"arena={args.arena[0]}", "arenas=[]"] if len(args.arena) == 1 else [
+            "arenas=" + json.dumps(args.arena)]
+    for key, value in (("generations", args.generations), ("seed", args.seed),
+                       ("run.threads", args.threads), ("run.backend", args.backend),
+                       ("run.ray_address", args.ray_address)):
+        if value is not None:
+            sets.append(f"{key}={value}")
+    if args.resume is None:
+        cfg, _ = config.load(args.method, args.config, sets, args.preset)
+        record_arenas(cfg)
+        return cfg, None
+    from khepmj.evolution.runs import RunDir
+
+    rundir = RunDir.open(args.resume)
+    stored = rundir.config()
+    cfg = config.build(stored, str(rundir.path / "config.yaml"))
+    if args.method is not None or args.config is not None or args.preset is not None or sets:
+        if args.method is None and args.config is None and args.preset is None:
+            # only flags such as --generations or --threads: the run's own config with them applied
+            data = stored
+            for assignment in sets:
+                data = config.apply_override(data, assignment)
+            given = config.build(data, f"{rundir.path / 'config.yaml'} with the flags given")
+        else:
+            given, _ = config.load(args.method or cfg.method, args.config, sets, args.preset)
+        if args.arena:
+            record_arenas(given)
+        else:
+            given.arena, given.arenas = cfg.arena, cfg.arenas
+        a, b = config.flatten(cfg.to_dict()), config.flatten(given.to_dict())
+        differ = [k for k in a if a[k] != b.get(k) and not k.startswith("run.") and k != "generations"]
+        if differ:
+            k = differ[0]
+            raise KhepmjError(f"--resume {rundir.path}: the config differs from the run's at '{k}' "
+                              f"(run: {a[k]!r}, given: {b[k]!r}); resume with the run's own config")
+        cfg.generations, cfg.run = given.generations, given.run
+    return cfg, rundir
+
+
+def main(argv=None):
+    args = parse(argv)
+    cfg, rundir = resolve(args)
+
+    from khepmj import config
+    from khepmj.evolution.api import backend_for, run_generations, worlds_for
+    from khepmj.evolution.runs import RunDir, default_dir, open_state
+    from khepmj.progress import Progress
+    from khepmj.viz import plots
+
+    worlds = worlds_for(cfg)
+    if rundir is None:
+        rundir = RunDir.create(args.out or default_dir(cfg.method), cfg.to_dict())
+    state = open_state(rundir, cfg, worlds)
+    backend = backend_for(cfg, worlds)
+    progress = Progress(cfg.generations, state.generation, enabled=not args.no_progress)
+    if args.preset in config.PRESET_NOTES:
+        print(config.PRESET_NOTES[args.preset].format(method=cfg.method), file=sys.stderr)
+    print(f"method {cfg.method} ({cfg.coevolution.scheme}), {cfg.robots.population} robots, "
+          f"{cfg.patterns.population} patterns, {cfg.generations} generations -> {rundir.path}",
+          file=sys.stderr)
+    t0 = time.perf_counter()
+    try:
+        state = run_generations(cfg, worlds, state, backend.evaluate, rundir, progress.update)
+    finally:
+        progress.close()
+        backend.close()
+    video = finish(cfg, worlds, rundir, state, args.video or cfg.run.video, plots)
+    print(f"done: best fitness {state.best_fitness:.2f} after {state.generation} generations "
+          f"({time.perf_counter() - t0:.1f} s); results in {rundir.path}", file=sys.stderr)
+    look = [("evolution.png", "best and mean fitness over the generations (the paper's Fig. 6/7)"),
+            ("grid.png" if cfg.run.grid_png else None, "the 100 test starts, coloured by success"),
+            ("best.mp4" if video else None, "the best controller driving from a few test starts")]
+    for name, what in look:
+        if name is not None and (rundir.path / name).exists():
+            print(f"  {rundir.path / name}: {what}", file=sys.stderr)
+    if args.preset is not None:
+        print(f"  the paper's full-size run: python scripts/coevolve.py --method {cfg.method}", file=sys.stderr)
+    return 0
+
+
+def grid_names(worlds) -> list[str]:
+    """grid.png for the first arena; grid-N-NAME.png for arena N (from 2) of a run with several."""
+    return ["grid.png"] + [f"grid-{i + 1}-{Path(w.arena_path).stem}.png" for i, w in enumerate(worlds) if i > 0]
+
+
+def finish(cfg, worlds, rundir, state, video, plots):
+    import numpy as np
+
+    world = worlds[0]
+    log = rundir.log()
+    title = f"method {cfg.method}"
+    plots.evolution_curve(log, rundir.path / "evolution.png", title)
+    last = [r for r in rundir.patterns() if int(r["generation"]) == int(log[-1]["generation"])]
+    pats = np.array([[float(r["x_mm"]), float(r["y_mm"]), float(r["heading"])] for r in last])
+    plots.patterns_figure(world, pats, rundir.path / "patterns.png", f"{title}: final evaluation patterns")
+    if cfg.run.grid_png or video:
+        try:
+            from khepmj.viz import render
+        except ImportError:
+            return False
+        from khepmj.sim.from_config import evaluator_for
+
+        ev = cfg.evaluation
+        sims = [evaluator_for(cfg, w) for w in worlds[:len(worlds) if cfg.run.grid_png else 1]]  # a video: the first
+        sim = sims[0]
+        if cfg.run.grid_png:
+            # an any-goal run is tested on GRID_LAMPS lamps spread over each arena
+            lamps = GRID_LAMPS if cfg.patterns.any_goal else None
+            for w, s, name in zip(worlds, sims, grid_names(worlds)):
+                res = render.write_grid_png(state.best, w, rundir.path / name, trials=cfg.run.grid_trials,
+                                            seed=cfg.seed, simulator=s, lamps=lamps)
+                on = f" on {Path(w.arena_path).stem}" if len(worlds) > 1 else ""
+                print(f"success rate of the best controller{on}: {res['success_rate']:.2f} "
+                      f"({cfg.run.grid_trials} trials{f' x {lamps} lamps' if lamps else ''}; "
+                      "scripts/evaluate.py for the paper's 10)", file=sys.stderr)
+        if video:
+            r = cfg.run
+            render.write_video(state.best, world, rundir.path / "best.mp4", starts=r.video_starts,
+                               max_steps=ev.max_steps, size=(r.video_size, r.video_size), every=r.video_every,
+                               seed=cfg.seed, simulator=sim)
+    return video
+

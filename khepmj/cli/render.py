@@ -1,0 +1,123 @@
+"""Videos and pictures of an evolved controller, rendered off-screen.
+
+  python scripts/render.py runs/NAME --out best.mp4            # 4 test starts, one after another
+  python scripts/render.py best.npz --out a.gif --starts 2 --size 320x320
+  python scripts/render.py runs/NAME --out a.mp4 --starts "250,700,0; 800,200,1.57"
+  python scripts/render.py runs/NAME --grid-png grid.png --trials 10
+
+SOURCE is a run folder (best.npz, and config.yaml for the arena and max_steps), an
+.npz file with the key `genome`, or a decision tree (tree.npz from scripts/explain.py: the
+caption names the rule in force; arena and model are the tree's unless given). Headings
+are in radians (0 = +x, counter-clockwise).
+"""
+
+import argparse
+import os
+import sys
+import warnings
+
+import numpy as np
+
+os.environ.setdefault("PYGLFW_PREVIEW", "1")
+# the same packages as khepmj.viz.gl.DEBIAN_PACKAGES, which cannot be imported before this check
+GL_HINT = ("on Debian/Ubuntu apt-get install libegl1 libgl1 libopengl0 libgl1-mesa-dri for egl; "
+           "libosmesa6 for osmesa")
+
+try:
+    # mujoco and dm_control load the back end MUJOCO_GL names on import: a missing library fails here
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # GLFW's "no DISPLAY": off-screen rendering needs none
+        import mujoco  # noqa: F401
+        from dm_control import mjcf  # noqa: F401
+except Exception as exc:  # they raise ImportError, AttributeError or RuntimeError
+    detail = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    print(f"error: MUJOCO_GL={os.environ.get('MUJOCO_GL', '')}: mujoco cannot load this OpenGL back end "
+          f"({detail}); {GL_HINT}, or unset MUJOCO_GL to let render.py choose", file=sys.stderr)
+    sys.exit(2)
+
+from khepmj.cli.common import parser as cli_parser
+from khepmj.errors import KhepmjError
+from khepmj.evolution.loader import load_controller, test_config
+from khepmj.sim.from_config import evaluator_for
+from khepmj.viz import render
+from khepmj.world.motion import ROBOT_MODEL_NAMES
+from khepmj.world.world import World
+
+
+def parse_args(argv=None) -> argparse.Namespace:
+    p = cli_parser("render", __doc__)
+    p.add_argument("source", help="a run folder holding best.npz, a controller .npz, or a tree.npz")
+    p.add_argument("--out", help="video file: .mp4 (H.264) or .gif")
+    p.add_argument("--grid-png", help="picture of the 100-start success test: .png")
+    p.add_argument("--arena", help="arena file or name (default: the run's, else paper)")
+    p.add_argument("--model", choices=ROBOT_MODEL_NAMES, help="robot model (default: the run's world.model)")
+    p.add_argument("--starts", action="append",
+                   help=f"a number N of spread test points (default {render.DEFAULT_STARTS}), or "
+                        "x,y,heading triples in mm, mm, rad; repeat or separate with ';'")
+    p.add_argument("--steps", type=int,
+                   help="control steps per run (default: the run's max_steps, else 2000)")
+    p.add_argument("--size", default="{}x{}".format(*render.DEFAULT_SIZE), help="video frame WxH")
+    p.add_argument("--fps", type=float, default=render.DEFAULT_FPS, help="video frames per second")
+    p.add_argument("--every", type=int, default=render.DEFAULT_EVERY,
+                   help="one frame per K control steps (default %(default)s)")
+    p.add_argument("--trials", type=int, default=10, help="trials per start point for --grid-png")
+    p.add_argument("--seed", type=int, default=0, help="noise seed")
+    return p.parse_args(argv)
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise KhepmjError(f"--size {text!r}: give WIDTHxHEIGHT in pixels, e.g. 480x480") from None
+    return width, height
+
+
+def parse_starts(values: list[str] | None, world: World):
+    """None (the default spread), a number of spread test points, or an (n, 3) array."""
+    if not values:
+        return None
+    items = [s.strip() for v in values for s in v.split(";") if s.strip()]
+    if len(items) == 1 and "," not in items[0]:
+        try:
+            return render.spread_starts(world, int(items[0]))
+        except ValueError:
+            raise KhepmjError(f"--starts {items[0]!r}: give a number or x,y,heading triples") from None
+    starts = []
+    for item in items:
+        try:
+            numbers = [float(v) for v in item.split(",")]
+        except ValueError:
+            numbers = []
+        if len(numbers) not in (2, 3):
+            raise KhepmjError(f"--starts {item!r}: give x,y,heading (mm, mm, rad) or x,y")
+        x, y, heading = (*numbers, 0.0)[:3]
+        world.check_start(x, y, what=f"--starts {item!r}")
+        starts.append((x, y, heading))
+    return np.array(starts)
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    if not args.out and not args.grid_png:
+        raise KhepmjError("nothing to do: give --out FILE.mp4|FILE.gif and/or --grid-png FILE.png")
+    loaded = load_controller(args.source)
+    genome = loaded.controller
+    cfg = test_config(loaded, [args.arena] if args.arena else None, args.model)
+    if args.steps is not None:
+        if args.steps < 1:
+            raise KhepmjError(f"--steps {args.steps}: give 1 or more control steps")
+        cfg.evaluation.max_steps = args.steps
+    world = World(cfg.arena, model=cfg.world.model)
+    sim = evaluator_for(cfg, world)
+    if args.out:
+        starts = parse_starts(args.starts, world)
+        frames = render.write_video(genome, world, args.out, starts=starts, size=parse_size(args.size),
+                                    fps=args.fps, every=args.every, seed=args.seed, simulator=sim)
+        print(f"wrote {args.out}: {frames} frames at {args.fps:g} fps")
+    if args.grid_png:
+        result = render.write_grid_png(genome, world, args.grid_png, trials=args.trials, seed=args.seed,
+                                       simulator=sim)
+        print(f"wrote {args.grid_png}: success rate {100 * result['success_rate']:.1f} % "
+              f"over {args.trials} trials")
+    return 0

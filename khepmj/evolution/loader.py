@@ -1,0 +1,113 @@
+"""The one loader of a controller: a run folder (its best.npz and config.yaml), a controller .npz
+(key 'genome') or a decision tree (tree.npz), each damaged or wrong file refused in one line."""
+
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from khepmj.errors import KhepmjError
+from khepmj.sim.controller import check_genomes
+from khepmj.sim.tree import TreeController, is_tree_file
+from khepmj.sim.tree import load as load_tree
+
+# what np.load raises on a file cut short or not an npz at all
+UNREADABLE = (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile)
+
+
+@dataclass
+class Loaded:
+    """A controller and what its source says about how it was evolved (empty for a bare .npz)."""
+
+    controller: np.ndarray | TreeController  # a (323,) MLP genome or a tree
+    config: dict = field(default_factory=dict)  # the run's config.yaml; a tree's arena and model
+    path: Path | None = None  # the folder or file it came from
+
+    @property
+    def is_tree(self) -> bool:
+        return isinstance(self.controller, TreeController)
+
+    def arena(self):
+        """The run's arena: as recorded, or the file beside a run folder that was moved with it."""
+        arena = self.config.get("arena")
+        if arena and self.path is not None and self.path.is_dir() and not Path(arena).is_absolute() \
+                and not Path(arena).exists() and (self.path / arena).exists():
+            return self.path / arena
+        return arena
+
+    def model(self) -> str | None:
+        world = self.config.get("world") or {}
+        return world.get("model") if isinstance(world, dict) else None
+
+
+def read_config(path: Path) -> dict:
+    """A run's config.yaml as a mapping, or one line naming the file."""
+    try:
+        config = yaml.safe_load(path.read_text())
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
+        raise KhepmjError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
+    if not isinstance(config, dict):
+        raise KhepmjError(f"{path}: must be a YAML mapping of config keys (docs/MODEL.md)")
+    return config
+
+
+def load_controller(source) -> Loaded:
+    """The controller of a run folder, a controller .npz or a tree.npz."""
+    path = Path(source)
+    config: dict = {}
+    if path.is_dir():
+        if (path / "config.yaml").exists():
+            config = read_config(path / "config.yaml")
+        npz_path = path / "best.npz"
+        if not npz_path.exists():
+            raise KhepmjError(f"run folder {source} has no best.npz yet (it has not finished a generation; "
+                              "give a run folder holding best.npz or a controller .npz)")
+    elif path.exists():
+        npz_path = path
+    else:
+        raise KhepmjError(f"{source}: no such run folder or controller file (give a run folder holding best.npz, "
+                          "a controller .npz or a tree.npz)")
+    try:
+        npz = np.load(npz_path, allow_pickle=False)
+    except UNREADABLE as exc:
+        raise KhepmjError(f"{npz_path}: not a readable .npz file, damaged or cut short ({_first_line(exc)})") from None
+    if not isinstance(npz, np.lib.npyio.NpzFile):
+        raise KhepmjError(f"{npz_path}: an .npy array, not an .npz file with the key 'genome'")
+    with npz:
+        if is_tree_file(npz.files):
+            tree = load_tree(npz_path)
+            config = dict(config)
+            if tree.arena:
+                config["arena"] = tree.arena
+            if tree.model:
+                config["world"] = {"model": tree.model}
+            return Loaded(tree, config, path)
+        if "genome" not in npz.files:
+            raise KhepmjError(f"{npz_path} has no key 'genome' (keys: {', '.join(npz.files) or 'none'})")
+        try:
+            genome = npz["genome"]
+        except UNREADABLE as exc:
+            raise KhepmjError(f"{npz_path}: its 'genome' array is damaged or cut short ({_first_line(exc)})") from None
+    return Loaded(check_genomes(genome)[0], config, path)
+
+
+def _first_line(exc) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else type(exc).__name__
+
+
+def test_config(loaded: Loaded, arenas=None, model: str | None = None):
+    """The config.Config a controller is tested under: its run's evaluation, robot model and arena (else the
+    defaults', with a tree's arena and model); `arenas` (a list) and `model` override them."""
+    from khepmj import config
+
+    given = {k: loaded.config[k] for k in ("evaluation", "world") if isinstance(loaded.config.get(k), dict)}
+    source = str(loaded.path / "config.yaml") if loaded.path is not None and loaded.path.is_dir() else str(loaded.path)
+    cfg = config.build(config.merge(config.load()[1], given), source)
+    if model is not None:
+        cfg.world.model = model
+    arenas = list(arenas or []) or [loaded.arena() or cfg.arena]
+    cfg.arena, cfg.arenas = arenas[0], (arenas if len(arenas) > 1 else [])
+    return cfg

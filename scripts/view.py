@@ -1,0 +1,9 @@
+#!/usr/bin/env python3
+"""`khepmj view`, as a script: python scripts/view.py runs/NAME"""
+import sys
+
+try:
+    from khepmj.cli.main import script
+except ModuleNotFoundError as exc:  # a bare checkout: the package is not installed
+    sys.exit(print(f"{exc.name} is not installed: pip install -e . (in the checkout, README)", file=sys.stderr) or 2)
+script("view")
