@@ -235,6 +235,46 @@ def test_mann_whitney():
     assert stats.mann_whitney_greater(a, b)[2] == "normal"
 
 
+def test_holm_bonferroni_against_a_hand_computed_example():
+    # m = 4 tests, alpha = 0.05; sorted, the p's are 0.005 (the 4th given), 0.01 (1st), 0.03 (3rd), 0.04 (2nd):
+    #   rank 1: 0.005 < 0.05 / 4 = 0.0125  survives;  adjusted 4 x 0.005 = 0.02
+    #   rank 2: 0.01  < 0.05 / 3 = 0.0167  survives;  adjusted max(0.02, 3 x 0.01 = 0.03) = 0.03
+    #   rank 3: 0.03  < 0.05 / 2 = 0.025?  no: the procedure stops;  adjusted max(0.03, 2 x 0.03 = 0.06) = 0.06
+    #   rank 4: 0.04 < 0.05 / 1 on its own, but it comes after the stop;  adjusted max(0.06, 1 x 0.04) = 0.06
+    # (plain Bonferroni, 0.05 / 4 for each, would keep 0.005 alone)
+    adjusted, survives = stats.holm([0.01, 0.04, 0.03, 0.005])
+    assert adjusted == pytest.approx([0.03, 0.06, 0.06, 0.02])
+    assert survives == [True, False, False, True]
+    # adjusted p's are capped at 1; a family of one is the test alone; no family, nothing to correct
+    assert stats.holm([0.6, 0.7]) == ([1.0, 1.0], [False, False])
+    assert stats.holm([0.049]) == ([0.049], [True])
+    assert stats.holm([]) == ([], [])
+
+
+def test_a_studys_claims_are_corrected_together_on_the_p_their_verdict_names():
+    from khepmj.study import report as study_report
+
+    # method 3 above method 2 in every run: claim 1 (2 > 3) is refuted, with p = 1 / C(10, 5) = 1 / 252 for 3 > 2;
+    # claim 2 (4 > 3) is not shown; the other claims have no runs on both sides, so the family is these two
+    cells = _cells({2: [0.1, 0.2, 0.3, 0.4, 0.5], 3: [0.8, 0.85, 0.9, 0.95, 0.99], 4: [0.81, 0.86, 0.91, 0.93, 0.96]})
+    claims = {r["claim"]: r for r in study_report.claim_rows(cells)}
+    assert claims[1]["verdict"] == "refuted" and claims[1]["p_reverse"] == pytest.approx(1 / 252)
+    assert claims[1]["holm_adjusted"] == pytest.approx(2 / 252) and claims[1]["holm_survives"] == "yes"
+    assert claims[2]["verdict"].startswith("not shown") and claims[2]["holm_survives"] == ""
+    # rank 2 of 2: its own p (the smaller one-sided one) times m - 2 + 1 = 1, no less than rank 1's
+    smaller = min(claims[2]["p"], claims[2]["p_reverse"])
+    assert smaller > 2 / 252 and claims[2]["holm_adjusted"] == pytest.approx(smaller)
+    assert all(r["holm_adjusted"] is None and r["holm_survives"] == "" for k, r in claims.items() if k > 2)
+    d = type("D", (), {"arena": "arena/paper.xml", "set": {}, "test_trials": 10, "methods": [2, 3, 4],
+                       "seeds": [0, 1, 2, 3, 4], "preset": None, "generations": None, "test_seed": 0})()
+    page = study_report.markdown("t", d, [], study_report.method_rows(cells), list(claims.values()), [])
+    assert "Holm-Bonferroni: the 2 claims judged here" in page
+    row1 = next(line for line in page.splitlines() if line.startswith("| 1 | method 3 is below"))
+    assert row1.endswith("| refuted | 0.0040 (3 > 2), 0.0079, survives |")
+    assert "Holm-Bonferroni: no claim has runs on both sides here" in study_report.markdown(
+        "t", d, [], [], study_report.claim_rows(_cells({2: [0.5]})), [])
+
+
 def test_a_study_simulates_the_robot_its_config_names(tmp_path):
     """world.model=planar: the cells, their test and the fingerprint all use the planar robot, not the default."""
     from khepmj.evolution.runs import RunDir

@@ -47,6 +47,7 @@ BEYOND = (
     ("method 10 (the standard co-evolution with competitive sharing and a hall of fame) beats method 8", "success",
      10, 8, ">"),
 )
+HOLM_ALPHA = 0.05  # the family's error rate: the level each claim is judged at on its own
 TARGET_PERCENT = 90.0  # issue 13's target for the mean success of methods 9 and 10 (the paper's best mean: 68.5)
 MEASURES = {"success": "success rate (%)", "sharp_drops": "sharp drops per run",
             "nn_distance_mm": "nearest-neighbour distance of the last patterns (mm)"}
@@ -146,7 +147,7 @@ def claim_rows(cells: list) -> list:
         y = [scale * c[key] for c in cells if c["method"] == second and not math.isnan(c[key])]
         row = {"claim": k, "text": text, "measure": measure, "first": first, "second": second, "sense": sense,
                "runs": f"{len(x)} / {len(y)}", "effect": None, "ci_low": None, "ci_high": None, "p": None,
-               "detectable": None}
+               "p_reverse": None, "detectable": None}
         if not x or not y:
             row["verdict"] = "not run"
         else:
@@ -155,7 +156,7 @@ def claim_rows(cells: list) -> list:
             p_reverse = stats.mann_whitney_greater(y, x)[1]
             # sharp drops are small counts with ties and outliers: no normal model of their spread
             detectable = stats.detectable_difference(x, y) if measure != "sharp_drops" else None
-            row.update(effect=effect, ci_low=lo, ci_high=hi, p=p, detectable=detectable)
+            row.update(effect=effect, ci_low=lo, ci_high=hi, p=p, p_reverse=p_reverse, detectable=detectable)
             row["verdict"] = ("confirmed" if lo > 0 and p < 0.05 else
                               "refuted" if hi < 0 and p_reverse < 0.05 else "not shown at this number of runs")
         if first >= 6 and second <= 5 and measure == "success":
@@ -163,7 +164,31 @@ def claim_rows(cells: list) -> list:
             if ev[first] and ev[second] and ev[second][0]:
                 row["text"] += f", at {100 * ev[first][0] / ev[second][0]:.0f} % of the evaluations"
         rows.append(row)
+    _holm(rows)
     return rows
+
+
+def holm_test(row: dict) -> tuple[float, str]:
+    """The p a judged claim brings to Holm's correction and its direction ("3 > 2"): the one-sided p of the
+    direction its verdict names (the claimed one if confirmed, the opposite if refuted); for "not shown", the
+    smaller of the two."""
+    claimed = row["verdict"] == "confirmed" or (row["verdict"] != "refuted" and row["p"] <= row["p_reverse"])
+    if claimed:
+        return row["p"], f"{row['first']} > {row['second']}"
+    return row["p_reverse"], f"{row['second']} > {row['first']}"
+
+
+def _holm(rows: list) -> None:
+    """Holm-Bonferroni over the study's family, the claims judged in it (runs on both sides): each row gets
+    its adjusted p and whether its verdict survives ("" where it has none to survive: not shown, not run)."""
+    judged = [r for r in rows if r["verdict"] != "not run"]
+    adjusted, survives = stats.holm([holm_test(r)[0] for r in judged], HOLM_ALPHA)
+    for r in rows:
+        r.update(holm_m=len(judged), holm_adjusted=None, holm_survives="")
+    for r, a, s in zip(judged, adjusted, survives):
+        r["holm_adjusted"] = a
+        if r["verdict"] in ("confirmed", "refuted"):
+            r["holm_survives"] = "yes" if s else "no"
 
 
 def write_report(root, figures: bool = True) -> Path:
@@ -187,9 +212,10 @@ def write_report(root, figures: bool = True) -> Path:
     claims = claim_rows(cells)
     atomic_write(root / "claims.csv", _csv(
         ("claim", "measure", "first", "second", "sense", "runs", "effect", "ci_low", "ci_high", "p_one_sided",
-         "detectable_at_80_power", "verdict"),
+         "p_reverse", "detectable_at_80_power", "verdict", "holm_adjusted_p", "holm_survives"),
         [[r["claim"], r["measure"], r["first"], r["second"], r["sense"], r["runs"], _f(r["effect"], 4),
-          _f(r["ci_low"], 4), _f(r["ci_high"], 4), _f(r["p"], 4), _f(r["detectable"], 4), r["verdict"]]
+          _f(r["ci_low"], 4), _f(r["ci_high"], 4), _f(r["p"], 4), _f(r["p_reverse"], 4), _f(r["detectable"], 4),
+          r["verdict"], _f(r["holm_adjusted"], 4), r["holm_survives"]]
          for r in claims]))
     pictures = []
     if figures and cells:
@@ -255,7 +281,7 @@ def markdown(name: str, d, cells: list, methods: list, claims: list, pictures: l
             "pooled standard deviation), finds at p < 0.05 four times in five: an effect well below it being "
             "\"not shown\" says little, and for an \"at least as good\" claim it is the largest shortfall that "
             "could go unseen (not given for sharp drops, small counts that no normal model fits; \"none\": no "
-            "outcome of so few runs reaches p < 0.05, however large the difference).", ""]
+            "outcome of so few runs reaches p < 0.05, however large the difference).", "", _holm_text(claims), ""]
     out += _claim_table(claims[:len(CLAIMS)])
     out += ["", f"A sharp drop: a generation whose population mean fitness (log.csv `mean_fitness`) falls more than "
             f"{100 * SHARP_DROP:.0f} % below the previous one's. Nearest-neighbour distance: the mean over the last "
@@ -360,14 +386,37 @@ def _detectable(v) -> str:
     return "none" if v == math.inf else _f(v, 2)  # 2 runs against 2 can never reach p < 0.05
 
 
+def _holm_text(claims: list) -> str:
+    m = sum(r["verdict"] != "not run" for r in claims)
+    if not m:
+        return "Holm-Bonferroni: no claim has runs on both sides here, so there is no family to correct."
+    return (f"Holm-Bonferroni: the {m} claim{'s' if m > 1 else ''} judged here (those with runs on both sides, in "
+            f"every claims table of this page) are one family, corrected together at {HOLM_ALPHA:g}. Each brings one "
+            "p: the one-sided p of the direction its verdict names (the claimed direction if confirmed, the "
+            "opposite one if refuted; for \"not shown\", the smaller of the two one-sided p's). With the m p's "
+            "sorted, p(1) <= ... <= p(m), the claim of rank i survives while p(i) < "
+            f"{HOLM_ALPHA:g} / (m - i + 1); the first to fail stops the procedure: it and every claim after it "
+            "do not survive. Adjusted p of rank i: the largest of min(1, (m - j + 1) p(j)) over j <= i, below "
+            f"{HOLM_ALPHA:g} exactly where the claim survives. A \"not shown\" verdict has nothing to survive (its "
+            "adjusted p is given alone), but it counts in m and takes its place in the order.")
+
+
 def _claim_table(claims: list) -> list:
-    out = ["| # | claim | measure | runs | effect [95 % CI] | p | detectable (80 % power) | verdict |",
-           "|---|---|---|---|---|---|---|---|"]
+    m = claims[0]["holm_m"] if claims else 0
+    out = ["| # | claim | measure | runs | effect [95 % CI] | p | detectable (80 % power) | verdict | "
+           f"Holm-Bonferroni (m = {m}): p entered (its direction), adjusted p, survives |",
+           "|---|---|---|---|---|---|---|---|---|"]
     for r in claims:
         effect = ("" if r["effect"] is None else
                   f"{_f(r['effect'], 2)} [{_f(r['ci_low'], 2)}, {_f(r['ci_high'], 2)}]")
+        holm = ""
+        if r["holm_adjusted"] is not None:
+            p, direction = holm_test(r)
+            holm = (f"{_f(p, 4)} ({direction}), {_f(r['holm_adjusted'], 4)}"
+                    + {"yes": ", survives", "no": ", does not survive", "": ""}[r["holm_survives"]])
         out.append(f"| {r['claim']} | {r['text']}: {r['first']} {r['sense']} {r['second']} | {MEASURES[r['measure']]} "
-                   f"| {r['runs']} | {effect} | {_f(r['p'], 4)} | {_detectable(r['detectable'])} | {r['verdict']} |")
+                   f"| {r['runs']} | {effect} | {_f(r['p'], 4)} | {_detectable(r['detectable'])} | {r['verdict']} "
+                   f"| {holm} |")
     return out
 
 

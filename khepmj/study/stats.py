@@ -1,5 +1,5 @@
-"""The statistics of a study, in numpy: percentile bootstrap intervals, the Mann-Whitney U test, and the
-smallest difference a comparison of that many runs could detect.
+"""The statistics of a study, in numpy: percentile bootstrap intervals, the Mann-Whitney U test, the
+smallest difference a comparison of that many runs could detect, and Holm's correction for a family of tests.
 
 Every bootstrap draws from `numpy.random.default_rng(SeedSequence([BOOTSTRAP_SEED, *key]))`,
 the key naming what is resampled (a method, a claim), so an interval never changes when
@@ -141,3 +141,24 @@ def _null_counts(n1: int, n2: int) -> np.ndarray:
                 c[j:] += f[i - 1][j][: size - j]
             f[i][j] = c
     return f[n1][n2]
+
+
+def holm(p_values, alpha: float = 0.05) -> tuple[list[float], list[bool]]:
+    """Holm-Bonferroni over one family of m tests: (adjusted p, survives) for each p, in the order given.
+
+    Step-down: with the p's sorted, p_(1) <= ... <= p_(m) (ties in the order given), the test of rank i
+    survives while p_(i) < alpha / (m - i + 1), and the first to fail stops it: it and every later one do
+    not survive. Adjusted p of rank i: max over j <= i of min(1, (m - j + 1) p_(j)), so that a test survives
+    exactly where its adjusted p is below alpha.
+    """
+    p = [float(v) for v in p_values]
+    m = len(p)
+    order = sorted(range(m), key=lambda i: p[i])  # sorted() is stable: ties keep the order given
+    adjusted, survives = [math.nan] * m, [False] * m
+    running, going = 0.0, True
+    for rank, i in enumerate(order):
+        running = max(running, min(1.0, (m - rank) * p[i]))
+        adjusted[i] = running
+        going = going and p[i] < alpha / (m - rank)
+        survives[i] = going
+    return adjusted, survives
