@@ -6,7 +6,7 @@
 #   bash scripts/commit_study_cells.sh ["commit message"]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-for s in studies/paper studies/paper-planar studies/paper-upright studies/open studies/open-planar; do
+for s in studies/paper studies/paper-planar studies/paper-upright studies/open studies/open-planar studies/ks-lamp; do
   [ -d "$s" ] || continue
   # the reports first, from this checkout's code (a study started on older code writes its own older
   # form); then exactly the cells they count, so that a cell finishing meanwhile waits for the next commit
@@ -35,8 +35,8 @@ if [ -d studies/rl ] && python scripts/rl_report.py studies/rl > /dev/null; then
   git add studies/rl/{report.md,summary.csv,curve.png}
 fi
 # and the tables docs/REPRODUCTION.md leads with, from the methods.csv and claims.csv just written (the
-# whole page is added: keep other edits to it out of the working tree while this runs)
-if python scripts/lead_tables.py > /dev/null; then
+# whole page is added: keep other edits to it out of the working tree while this runs; research/lead_tables.py)
+if python research/lead_tables.py > /dev/null; then
   git add docs/REPRODUCTION.md
 fi
 n=$(git diff --cached --name-only | grep -c "success.json" || true)
