@@ -6,8 +6,10 @@
 #   nohup bash scripts/paper_study.sh > studies/paper_study.log 2>&1 &
 # The wheeled robot (the default), because the planar one, cheaper by 2.2x, did not evolve the same:
 # 10 runs of method 2 gave 66.9 % on wheels and 47.3 % on the planar base, intervals apart
-# (docs/REPRODUCTION.md). About 58 hours of 2 cores in all, measured (docs/PERFORMANCE.md); what the issues require
-# comes first (steps 1-7), the optional last (step 8).
+# (docs/REPRODUCTION.md). Its cells took 52.7 h of wall time on 2 cores (the sum of wall_seconds in
+# summary.csv: 42.1 h studies/paper, 9.7 h studies/open, 0.9 h studies/paper-planar), and step 3's RL
+# about 5 h of one core (docs/PERFORMANCE.md); what the issues require comes first (steps 1-7), the
+# optional last (step 8).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # each study writes a line to the log per cell started, resumed or done, with the time left
