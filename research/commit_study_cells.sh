@@ -8,6 +8,8 @@
 # (research/layout_study.sh runs from one pinned at a commit) into this checkout.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# this checkout's khepmj writes the reports, whichever copy is installed (a worktree's, for instance)
+export PYTHONPATH="$PWD${PYTHONPATH:+:$PYTHONPATH}"
 if [ "${1:-}" = "--from" ]; then
   from=$2
   shift 2
