@@ -39,8 +39,9 @@ def main(argv=None):
     from rl_baseline import env_steps
 
     from khepmj import config
-    from khepmj.backends.local import LocalBackend, SimulatorSettings
+    from khepmj.backends.local import LocalBackend
     from khepmj.evolution.coevolution import Evolution, initial_state
+    from khepmj.sim.from_config import settings_for
     from khepmj.sim.protocol import success_rate
     from khepmj.world.world import World
 
@@ -53,9 +54,8 @@ def main(argv=None):
     logged = list(csv.DictReader(log_path.open())) if log_path.is_file() else []
     generations = args.generations or cfg.generations
     world = World(cfg.arena, model=args.model or cfg.world.model)
-    ev = cfg.evaluation
-    settings = SimulatorSettings(str(world.arena_path), ev.max_steps, ev.goal_radius_mm, ev.noise, ev.occlusion,
-                                 world.robot_model)
+    cfg.world.model = world.robot_model
+    settings = settings_for(cfg, world.arena_path)
     backend = LocalBackend(settings, args.threads, world)
     counted = {"steps": 0}
 

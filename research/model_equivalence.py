@@ -58,14 +58,14 @@ def interval95(values: list[float]) -> tuple[float, float, float]:
 def evolve(method: int, seed: int, model: str, overrides: list[str], preset: str | None, threads: int | None):
     """The best controller of one run, and the run's wall time."""
     from khepmj import config
-    from khepmj.backends.local import LocalBackend, SimulatorSettings
+    from khepmj.backends.local import LocalBackend
     from khepmj.evolution.coevolution import Evolution, initial_state
+    from khepmj.sim.from_config import settings_for
     from khepmj.world.world import World
 
     cfg, _ = config.load(method, overrides=[*overrides, f"seed={seed}", f"world.model={model}"], preset=preset)
     world = World(cfg.arena, model=model)
-    ev = cfg.evaluation
-    settings = SimulatorSettings(cfg.arena, ev.max_steps, ev.goal_radius_mm, ev.noise, ev.occlusion, model)
+    settings = settings_for(cfg)
     backend = LocalBackend(settings, threads, world)
     t0 = time.perf_counter()
     try:

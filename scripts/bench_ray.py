@@ -17,9 +17,7 @@ import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-
-from khepmj.cli.common import run  # noqa: E402
+from khepmj.cli.common import run
 
 
 def workload(world, n_jobs: int, n_genomes: int, seed: int):

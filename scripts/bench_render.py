@@ -8,18 +8,15 @@ Prints the median over --frames frames per size, for a frame with a 2000-step tr
 
 import argparse
 import os
-import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-
-from khepmj.cli import common as cli  # noqa: E402
+from khepmj.cli import common as cli
 from khepmj.viz import gl, render
-from khepmj.world.world import World  # noqa: E402
+from khepmj.world.world import World
 
 
 def main() -> int:

@@ -248,8 +248,9 @@ def generation_bench(args):
     import statistics
 
     from khepmj import config
-    from khepmj.backends.local import LocalBackend, SimulatorSettings
+    from khepmj.backends.local import LocalBackend
     from khepmj.evolution.coevolution import Evolution, initial_state
+    from khepmj.sim.from_config import settings_for
     from khepmj.world.world import World
 
     res = {}
@@ -257,9 +258,8 @@ def generation_bench(args):
     for method in args.methods:
         cfg, _ = config.load(method)
         world = World(args.arena or cfg.arena, model)
-        ev = cfg.evaluation
-        backend = LocalBackend(SimulatorSettings(str(world.arena_path), ev.max_steps, model=model), args.threads,
-                               world)
+        cfg.world.model = model  # the bench's robot, at the config's evaluation settings
+        backend = LocalBackend(settings_for(cfg, world.arena_path), args.threads, world)
         evo = Evolution(cfg, world, backend.evaluate)
         state = initial_state(cfg, world)
         times, evals = [], []
