@@ -1,0 +1,31 @@
+"""scripts/: the design card's commands are shims over `khepmj`; from a bare checkout they say how to install."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SHIMS = sorted(p for p in (ROOT / "scripts").glob("*.py") if "khepmj.cli.main import script" in p.read_text())
+
+
+def test_the_design_cards_commands_are_shims():
+    names = {p.name for p in SHIMS}
+    assert {"coevolve.py", "evaluate.py", "render.py", "view.py", "study.py", "import_world.py"} <= names
+    for p in SHIMS:
+        assert "sys.path" not in p.read_text() and len(p.read_text().splitlines()) <= 10, p
+
+
+@pytest.mark.parametrize("shim", SHIMS, ids=[p.stem for p in SHIMS])
+def test_without_an_install_a_shim_says_how_in_one_line(shim, tmp_path):
+    # -S: no site-packages, so neither khepmj nor its dependencies can be imported (a bare checkout)
+    r = subprocess.run([sys.executable, "-S", str(shim), "--help"], capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode == 2 and r.stdout == ""
+    assert len(r.stderr.strip().splitlines()) == 1 and "pip install -e ." in r.stderr, r.stderr
+
+
+def test_a_shim_runs_its_command():
+    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "coevolve.py"), "--help"], capture_output=True,
+                       text=True, cwd=ROOT)
+    assert r.returncode == 0 and r.stdout.startswith("usage: khepmj evolve"), r.stderr
