@@ -2,12 +2,11 @@
 
 import warnings
 
-from khepmj.sim.controller import GENOME_LENGTH  # noqa: E402
-
-# dm_control imports glfw, which warns on every machine without a display
+# dm_control imports glfw, which warns on every machine without a display: before any import of it
 warnings.filterwarnings("ignore", message=".*DISPLAY environment variable.*")
 
 from khepmj.errors import KhepmjError  # noqa: E402
+from khepmj.sim.controller import GENOME_LENGTH  # noqa: E402
 from khepmj.sim.simulator import BatchSimulator, Jobs, Outcomes  # noqa: E402
 from khepmj.world.world import World  # noqa: E402
 

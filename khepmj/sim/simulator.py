@@ -316,12 +316,15 @@ class LockstepBatch:
                             self.keys, steps, self.sim.occlusion, self.sim.noise, self.lamps)
 
     def advance(self, step):
+        """One control step of the controllers; returns what they read and chose (IR counts (A, 8),
+        light readings (A, 8), actions (A,)), for a caller that shows them (khepmj.viz.viewer)."""
         ir, light, motor_u = self.readings(step)
         if self.tree is not None:
-            self.apply(controller.wheel_speeds(self.tree.actions(ir, light), motor_u))
-            return
-        out = controller.outputs(self.w_in, self.w_out, controller.inputs(ir, light))
-        self.apply(controller.wheel_speeds(controller.actions(out), motor_u))
+            actions = self.tree.actions(ir, light)
+        else:
+            actions = controller.actions(controller.outputs(self.w_in, self.w_out, controller.inputs(ir, light)))
+        self.apply(controller.wheel_speeds(actions, motor_u))
+        return ir, light, actions
 
     def apply(self, wheel_speeds):
         """One control step of physics with these wheel speed targets (A, 2) in rad/s (the world
