@@ -4,7 +4,10 @@ import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; read when mujoco is first imported
 
+import subprocess  # noqa: E402
+import sys  # noqa: E402
 import unittest  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 import dm_env  # noqa: E402
 import numpy as np  # noqa: E402
@@ -174,12 +177,7 @@ def test_bad_action_raises_khepmj_error():
 def test_render_shows_the_robot_moving():
     env = KheperaEnv(WORLD, start=(150.0, 700.0, 0.0), noise=False)
     env.reset()
-    try:
-        before = env.render(120, 160)
-    except KhepmjError as exc:
-        if "cannot render off-screen" in str(exc):
-            pytest.skip(str(exc))
-        raise
+    before = env.render(120, 160)  # the off-screen back end is the environment's own choice (khepmj.viz.gl)
     assert before.shape == (120, 160, 3) and before.dtype == np.uint8
     assert before.std() > 10.0 and len(np.unique(before.reshape(-1, 3), axis=0)) > 20
     for _ in range(30):
@@ -206,3 +204,24 @@ def test_default_construction_draws_a_start_in_the_paper_arena():
     spec = env.observation_spec()
     assert (spec["light"].minimum, spec["light"].maximum) == (47.5, 525.0)
     assert spec["pose"].minimum[0] < 0.0 < 1000.0 < spec["pose"].maximum[0] < 1100.0
+
+
+# a fresh process, as a new user's: MUJOCO_GL never set, no display
+RENDER_SCRIPT = """
+import numpy as np
+from khepmj.envs.dm import KheperaEnv
+env = KheperaEnv("corner", random=0)
+env.reset()
+frame = env.render(60, 80)
+print(frame.shape, frame.dtype, len(np.unique(frame.reshape(-1, 3), axis=0)))
+"""
+
+
+def test_render_needs_no_mujoco_gl_and_prints_nothing_else():
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "DISPLAY")}
+    root = Path(__file__).resolve().parent.parent
+    done = subprocess.run([sys.executable, "-c", RENDER_SCRIPT], env=env, cwd=root, capture_output=True, text=True,
+                          timeout=300)
+    assert done.returncode == 0 and done.stderr == "", done.stderr  # no GLFW warning, nothing at all
+    words = done.stdout.split()
+    assert " ".join(words[:3]) == "(60, 80, 3)" and words[3] == "uint8" and int(words[4]) > 20

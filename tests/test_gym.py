@@ -5,6 +5,9 @@ import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; read when mujoco is first imported
 
+import json  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
 import tomllib  # noqa: E402
 import warnings  # noqa: E402
 from importlib.metadata import EntryPoint  # noqa: E402
@@ -14,6 +17,7 @@ import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
+from xdisplay import virtual_display, wait_for_window  # noqa: E402
 
 from khepmj.envs.gym import ENV_ID, KheperaGymEnv  # noqa: E402
 from khepmj.envs.vector import KheperaVectorEnv, run_policy  # noqa: E402
@@ -40,8 +44,15 @@ def mlp_policy(genome: np.ndarray):
     return act
 
 
+@pytest.fixture(scope="module")
+def display():
+    with virtual_display() as name:
+        yield name
+
+
 @pytest.mark.parametrize("kwargs", [{}, {"pose": True, "reward": "shaped"}])
-def test_check_env_passes_without_warnings(kwargs):
+def test_check_env_passes_without_warnings(kwargs, display, monkeypatch):
+    monkeypatch.setenv("DISPLAY", display)  # check_env renders in every mode: "human" opens MuJoCo's viewer
     env = gym.make(ENV_ID, arena=WORLD, max_steps=40, **kwargs).unwrapped  # make gives it its spec
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -192,10 +203,60 @@ def test_run_policy_of_a_genome_is_the_evaluator():
 def test_render_rgb_array():
     env = KheperaGymEnv(WORLD, render_mode="rgb_array", width=64, height=48)
     env.reset(seed=0)
-    try:
-        frame = env.render()
-    except KhepmjError as exc:
-        if "cannot render off-screen" in str(exc):
-            pytest.skip(str(exc))
-        raise
+    frame = env.render()  # the off-screen back end is the environment's own choice (khepmj.viz.gl)
     assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8 and frame.std() > 5.0
+
+
+# a fresh process, as a new user's: MUJOCO_GL never set, no display, gymnasium.make by the id
+RGB_ARRAY_SCRIPT = """
+import gymnasium, numpy as np
+import khepmj.envs.gym
+env = gymnasium.make("khepmj/Khepera-v0", arena="corner", render_mode="rgb_array", width=80, height=60)
+env.reset(seed=0)
+frame = env.render()
+print(frame.shape, frame.dtype, len(np.unique(frame.reshape(-1, 3), axis=0)))
+"""
+
+
+def test_rgb_array_renders_without_mujoco_gl_and_prints_nothing_else():
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "DISPLAY")}
+    done = subprocess.run([sys.executable, "-c", RGB_ARRAY_SCRIPT], env=env, cwd=ROOT, capture_output=True,
+                          text=True, timeout=300)
+    assert done.returncode == 0 and done.stderr == "", done.stderr  # no GLFW warning, nothing at all
+    words = done.stdout.split()
+    assert " ".join(words[:3]) == "(60, 80, 3)" and words[3] == "uint8" and int(words[4]) > 20  # not one colour
+
+
+HUMAN_SCRIPT = """
+import json, time, gymnasium
+import khepmj.envs.gym
+env = gymnasium.make("khepmj/Khepera-v0", arena="corner", render_mode="human", pose=True, max_steps=80)
+obs, _ = env.reset(seed=4)
+began, poses, over = time.perf_counter(), [obs[16:].tolist()], False
+while not over:
+    obs, _, terminated, truncated, _ = env.step(0 if len(poses) % 10 else 3)
+    poses.append(obs[16:].tolist())
+    over = terminated or truncated
+print(json.dumps({"poses": poses, "seconds": time.perf_counter() - began, "render": env.render()}))
+env.close()
+"""
+
+
+def test_human_mode_shows_the_episode_in_mujocos_viewer_in_real_time(display):
+    env = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"}
+    env.update(DISPLAY=display, PYTHONPATH=str(ROOT))
+    proc = subprocess.Popen([sys.executable, "-c", HUMAN_SCRIPT], env=env, cwd=ROOT, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    wait_for_window(display, "MuJoCo")  # MuJoCo's viewer, not pygame's window
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0 and "Traceback" not in err and "pygame" not in err, err
+    result = json.loads(out.splitlines()[-1])
+    assert result["render"] is None  # human mode draws; render() returns nothing
+    steps = len(result["poses"]) - 1
+    assert steps == 80 and result["seconds"] >= 0.9 * steps / 100  # paced: 100 control steps a second
+    plain = KheperaGymEnv(WORLD, pose=True, max_steps=80)  # the same episode without a window
+    obs, _ = plain.reset(seed=4)
+    poses = [obs[16:].tolist()]
+    for k in range(1, steps + 1):
+        poses.append(plain.step(0 if k % 10 else 3)[0][16:].tolist())
+    assert poses == result["poses"]

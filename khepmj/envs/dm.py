@@ -33,6 +33,7 @@ from khepmj.evolution.patterns import GOAL_MARGIN_MM
 from khepmj.fitness import B_MM, MAX_STEPS, A, fitness
 from khepmj.sim import controller
 from khepmj.sim.simulator import GOAL_RADIUS_MM, BatchSimulator, Jobs, LockstepBatch
+from khepmj.viz import gl
 from khepmj.world import sensors
 from khepmj.world.world import N_SENSORS, World
 
@@ -152,6 +153,17 @@ class KheperaEnv(dm_env.Environment):
     @property
     def max_steps(self) -> int:
         return self._sim.max_steps
+
+    @property
+    def goal_radius_mm(self) -> float:
+        return self._sim.goal_radius_mm
+
+    @property
+    def physics_state(self) -> np.ndarray:
+        """The robot's full-physics state now (world.state_spec), as render() and khepmj.viz.viewer draw it."""
+        if self._batch is None:
+            raise KhepmjError("nothing to draw yet: call reset() first")
+        return self._batch.state[0]
 
     @property
     def start(self) -> tuple[float, float, float] | None:
@@ -274,8 +286,9 @@ class KheperaEnv(dm_env.Environment):
         """The current state as an (height, width, 3) uint8 RGB image, rendered off-screen.
 
         camera: None for a top-down view of the whole arena (+x right, +y up), or a
-        camera of the model by name or id. Headless, set MUJOCO_GL=egl (or osmesa)
-        before importing khepmj.
+        camera of the model by name or id. The off-screen OpenGL back end is chosen on the
+        first call, as the scripts choose it (khepmj.viz.gl: EGL, else OSMesa, or MUJOCO_GL
+        when set); no display is needed.
         """
         if self._batch is None:
             raise KhepmjError("nothing to render yet: call reset() first")
@@ -300,6 +313,9 @@ class KheperaEnv(dm_env.Environment):
             r.close()
         if height < 1 or width < 1:
             raise KhepmjError(f"image size {height} x {width} must be at least 1 x 1 pixels")
+        # before the first GL context: mujoco chose GLFW on import when MUJOCO_GL was unset, and GLFW
+        # needs a display (gl.choose switches mujoco's GL context to the back end that renders)
+        gl.choose()
         vis = self.world.render_model.vis.global_
         # only rendering reads the offscreen buffer size, so growing it leaves physics alone
         vis.offwidth, vis.offheight = max(vis.offwidth, width), max(vis.offheight, height)
@@ -307,11 +323,10 @@ class KheperaEnv(dm_env.Environment):
             self._renderer = mujoco.Renderer(self.world.render_model, height, width)
         except Exception as exc:  # each OpenGL backend fails its own way
             self._renderer = None
-            gl = os.environ.get("MUJOCO_GL", "")
+            backend = os.environ.get("MUJOCO_GL", "")
             raise KhepmjError(
-                f"cannot render off-screen (MUJOCO_GL={gl!r}): {_first_line(exc)}; headless, install "
-                "libegl1 and set MUJOCO_GL=egl, or install libosmesa6 and set MUJOCO_GL=osmesa, "
-                "before importing khepmj"
+                f"cannot render off-screen (MUJOCO_GL={backend!r}): {_first_line(exc)}; headless, install "
+                "libegl1 and set MUJOCO_GL=egl, or install libosmesa6 and set MUJOCO_GL=osmesa"
             ) from None
         return self._renderer
 

@@ -7,7 +7,10 @@ Discrete(4) in the paper's order (0 forward, 1 back, 2 turn right, 3 turn left).
 episode ends are KheperaEnv's: terminated at the goal, truncated after max_steps. A step where
 the physics blows up (MuJoCo reset the simulation) truncates the episode with reward 0 and
 info["unstable"] = True, so that a long training run goes on. Seeding: reset(seed=...) seeds
-self.np_random, from which each episode's start and noise seed are drawn.
+self.np_random, from which each episode's start and noise seed are drawn. Rendering:
+render_mode="rgb_array" gives top-down frames off-screen (the OpenGL back end chosen as the scripts
+choose it, no display needed); "human" shows every step in MuJoCo's viewer (khepmj.viz.viewer: the
+path so far, the goal circle, the readings and the action), paced to render_fps (real time).
 
 Importing this module registers "khepmj/Khepera-v0" (and its vector form, khepmj.envs.vector)
 with Gymnasium and does nothing else; `gymnasium.make("khepmj.envs.gym:khepmj/Khepera-v0")`
@@ -15,6 +18,7 @@ imports it on the way.
 """
 
 import os
+import time
 
 import gymnasium as gym
 import numpy as np
@@ -63,17 +67,18 @@ class KheperaGymEnv(gym.Env):
 
     start: (x mm, y mm, heading rad) for every episode, or None to draw it from free space.
     reward: 'fitness' (the paper's, at the last step) or 'shaped' (khepmj.envs.dm). pose: append
-    the pose to the readings. render_mode 'rgb_array' renders (height, width) top-down frames.
+    the pose to the readings. render_mode 'rgb_array' renders (height, width) top-down frames; 'human'
+    opens MuJoCo's viewer and draws each step there (render() then returns None).
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": round(1.0 / motion.CONTROL_PERIOD_S)}
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": round(1.0 / motion.CONTROL_PERIOD_S)}
 
     def __init__(self, arena: str | os.PathLike | World = "paper", *, model: str = "wheeled",
                  start: tuple[float, float, float] | None = None, reward: str = "fitness", pose: bool = False,
                  max_steps: int = MAX_STEPS, goal_radius_mm: float = GOAL_RADIUS_MM, noise: bool = True,
                  occlusion: bool = False, render_mode: str | None = None, width: int = 320, height: int = 240):
         if render_mode not in (None, *self.metadata["render_modes"]):
-            raise KhepmjError(f"render_mode={render_mode!r} is not one of None, 'rgb_array'")
+            raise KhepmjError(f"render_mode={render_mode!r} is not one of None, 'rgb_array', 'human'")
         self._env = KheperaEnv(arena, model=model, start=start, reward=reward, max_steps=max_steps,
                                goal_radius_mm=goal_radius_mm, noise=noise, occlusion=occlusion)
         self._pose = bool(pose)
@@ -81,6 +86,8 @@ class KheperaGymEnv(gym.Env):
         self.observation_space = observation_space(self._env.world, noise, self._pose)
         self.action_space = spaces.Discrete(4)
         self._over = True  # no episode yet
+        self._window, self._shown_at = None, 0.0  # render_mode="human": the viewer, when it last drew
+        self._path, self._seen, self._action = [], None, None  # the episode's poses, last readings and action
 
     @property
     def dm_env(self) -> KheperaEnv:
@@ -94,6 +101,9 @@ class KheperaGymEnv(gym.Env):
         self._env.random = self.np_random  # each episode's start and noise seed come from Gymnasium's seeding
         ts = self._env.reset()
         self._over = False
+        self._path, self._seen, self._action = [ts.observation["pose"]], ts.observation, None
+        if self.render_mode == "human":
+            self._show()
         return self._observation(ts.observation), self._info()
 
     def step(self, action):
@@ -111,16 +121,47 @@ class KheperaGymEnv(gym.Env):
         terminated = ts.last() and ts.discount == 0.0  # the goal; running out of steps is a truncation
         truncated = ts.last() and not terminated
         self._over = ts.last()
+        self._path.append(ts.observation["pose"])
+        self._seen, self._action = ts.observation, action
+        if self.render_mode == "human":
+            self._show()
         return self._observation(ts.observation), float(ts.reward), terminated, truncated, self._info()
 
     def render(self):
         if self.render_mode is None:
-            gym.logger.warn("render() was called without render_mode='rgb_array'; it returns None")
+            gym.logger.warn("render() was called without render_mode='rgb_array' or 'human'; it returns None")
+            return None
+        if self.render_mode == "human":
+            self._show()
             return None
         return self._env.render(self.height, self.width)
 
     def close(self):
+        if self._window is not None:
+            self._window.close()
+            self._window = None
         self._env.close()
+
+    def _show(self) -> None:
+        """This step in MuJoCo's viewer (opened on the first call), no sooner than 1 / render_fps after the last."""
+        from khepmj.viz import viewer  # the window's modules only when asked for one
+
+        if self._env.start is None:
+            return  # nothing to draw before the first reset
+        if self._window is None:
+            self._window = viewer.Window(self._env.world, self._env.goal_radius_mm)
+        if not self._window.running:
+            return  # the user closed it: the episodes go on without it
+        env, seen = self._env, self._seen
+        status = ""
+        if self._over:
+            status = "at the goal" if env.distance_mm < env.goal_radius_mm else "out of steps"
+        head = [("episode", f"noise seed {env.noise_seed}")]
+        texts = viewer.overlay(head, env.steps, env.max_steps, env.distance_mm, env.goal_radius_mm, seen["ir"],
+                               seen["light"], self._action, status)
+        time.sleep(max(0.0, self._shown_at + 1.0 / self.metadata["render_fps"] - time.perf_counter()))
+        self._window.show(env.physics_state, env.goal_mm, np.array(self._path), texts)
+        self._shown_at = time.perf_counter()
 
     def _observation(self, obs: dict) -> np.ndarray:
         pose = obs["pose"][None] if self._pose else None
