@@ -122,11 +122,13 @@ def test_a_tree_drives_the_viewer_as_the_evaluator_runs_it(display, tmp_path):
     assert result["pose"] == evaluator(TREE, job)[0].trajectories[0][150].tolist()
 
 
-def test_without_a_display_one_line_says_what_to_do():
-    proc = view(RUN)
+@pytest.mark.parametrize("display, why", [(None, "no display (DISPLAY is not set)"),
+                                          (":4747", "GLFW cannot start (X11: Failed to open display :4747)")])
+def test_without_a_display_one_line_says_what_to_do(display, why):
+    proc = view(RUN, display=display)  # no DISPLAY at all, or one that no X server serves
     out, err = proc.communicate(timeout=120)
     line = one_line_error(subprocess.CompletedProcess(proc.args, proc.returncode, out, err))
-    assert "no display" in line and "xvfb-run" in line and "khepmj render" in line
+    assert why in line and "xvfb-run" in line and "khepmj render" in line
     assert out == ""  # nothing announced: no episode was shown
 
 

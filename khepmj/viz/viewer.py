@@ -14,6 +14,7 @@ the viewer's thread through a queue. khepmj.envs.gym's render_mode="human" draws
 
 import os
 import queue
+import re
 import sys
 import threading
 import time
@@ -396,4 +397,9 @@ def _add_ring(scene: mujoco.MjvScene, centre_m: np.ndarray, radius_m: float) -> 
 
 
 def _last_warning(caught, default: str) -> str:
-    return str(caught[-1].message).strip() if caught else default
+    """GLFW's last error as it wrote it: "(65550) b'X11: Failed to open display :9'" -> "X11: Failed ..."."""
+    if not caught:
+        return default
+    text = str(caught[-1].message).strip()
+    quoted = re.search(r"b'(.*)'$", text)
+    return quoted.group(1) if quoted else text
