@@ -13,10 +13,12 @@ The same work from the shell is `khepmj evolve`, `khepmj evaluate`, `khepmj rend
 import os
 import warnings
 
-# dm_control imports glfw, which warns on every machine without a display; off-screen rendering needs none
 os.environ.setdefault("PYGLFW_PREVIEW", "1")
-warnings.filterwarnings("ignore", message=".*DISPLAY environment variable.*")
-warnings.filterwarnings("ignore", message=".*The GLFW library is not initialized.*")
+# dm_control's import starts GLFW, which warns on every machine without a display (or with one it
+# cannot open): before any import of it. khepmj renders off-screen without GLFW (khepmj.viz.gl), and
+# the viewer says why it cannot open a window in its own words (khepmj.viz.viewer.display_problem)
+warnings.filterwarnings("ignore", message=".*(DISPLAY environment variable|Failed to open display|"
+                        "Failed to connect to display).*")
 
 from khepmj.envs import gym as _gym  # noqa: E402, F401  (registers khepmj/Khepera-v0 with Gymnasium)
 from khepmj.errors import KhepmjError  # noqa: E402

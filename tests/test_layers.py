@@ -8,7 +8,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "khepmj"
 # lowest first; a part may import itself and any part before it. __init__ and __main__ (the face) may
 # import anything: they are above every floor.
 FLOORS = ("errors", "fitness", "resources", "progress", "world", "config", "sim", "backends", "evolution",
-          "envs", "viz", "study", "rl", "explain", "cli")
+          "viz", "envs", "study", "rl", "explain", "cli")
 
 
 def modules() -> dict[str, Path]:
