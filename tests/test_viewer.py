@@ -15,7 +15,7 @@ import pytest
 from cli import one_line_error
 from xdisplay import Lines, press, screenshot, virtual_display, wait_for_window
 
-from khepmj.cli.view import view as view_command_argv
+from khepmj.cli.view import main as view_command_argv
 from khepmj.errors import KhepmjError
 from khepmj.sim.protocol import test_jobs
 from khepmj.sim.simulator import BatchSimulator, Jobs
@@ -149,7 +149,7 @@ def test_a_bad_input_is_one_line():
     (["--arena", "nope"], "one of: corner"),
 ])
 def test_each_bad_option_names_itself(args, needle):
-    """khepmj.cli.view.view raises the KhepmjError that common.run prints as one line (as above)."""
+    """khepmj.cli.view.main raises the KhepmjError that common.run prints as one line (as above)."""
     with pytest.raises(KhepmjError, match=re.escape(needle)):
         view_command(RUN, *args)
 
