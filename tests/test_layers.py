@@ -1,4 +1,4 @@
-"""The house's floors (docs/ARCHITECTURE.md): each part of khepmj imports only the parts below it, and
+"""The house's floors (docs/index.md): each part of khepmj imports only the parts below it, and
 no two modules import each other, at module level or inside a function."""
 
 import ast
