@@ -5,6 +5,9 @@ Bricks and corks become obstacles (the bricks around the world become the arena'
 walls), lamps become lamp sites that all shine. The file's y runs down the screen;
 the arena's runs up: y_ours = 1000 - y_file. The output is checked with
 khepmj.World before it is written.
+
+WORLD is a path, or the name of a file in the folder the environment variable
+KHEPMJ_KS_WORLDS names (e.g. KHEPMJ_KS_WORLDS=../shared/ks-worlds, then `lamp.world` or `lamp`).
 """
 
 import argparse
@@ -35,7 +38,8 @@ def _point(text: str) -> tuple[float, float]:
 
 def main(argv: list[str] | None = None) -> int:
     p = _Parser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("world", type=Path, help="the .world file")
+    p.add_argument("world", type=Path, help="the .world file: a path, or a name looked up in $KHEPMJ_KS_WORLDS "
+                   "when no such path exists")
     p.add_argument("--out", type=Path, required=True, help="the arena file to write, e.g. arena/ks-lamp.xml")
     p.add_argument("--goal-lamp", type=int, metavar="K",
                    help="which of the file's lamps is the goal: 0-based, in file order (default 0); "
@@ -53,12 +57,13 @@ def main(argv: list[str] | None = None) -> int:
 
     from khepmj.world import ksworld
 
-    world = ksworld.read_world(args.world)
+    source = ksworld.find_world(args.world)
+    world = ksworld.read_world(source)
     conv = ksworld.convert(world, args.out.stem, args.goal_lamp, lamp)
-    warning = conv.warning(args.world)
+    warning = conv.warning(source)
     if warning:
         print(f"warning: {warning}", file=sys.stderr)
-    _write_checked(conv.xml, args.out, args.world)
+    _write_checked(conv.xml, args.out, source)
     gx, gy = conv.lamps_mm[0]
     print(f"wrote {args.out}: {conv.n_walls} wall bricks, {conv.n_bricks} other bricks, "
           f"{conv.n_corks} corks, {len(conv.lamps_mm)} lamp(s), the goal at ({gx:g}, {gy:g}) mm; "

@@ -214,3 +214,27 @@ def test_existing_out_is_kept_without_force(tmp_path):
     res = _script(_world("lamp"), "--out", out, "--force")
     assert res.returncode == 0, res.stderr
     assert World(out).lamp_names == ("lamp",)
+
+
+def test_a_name_is_looked_up_in_ks_worlds(tmp_path):
+    """`lamp.world` (or `lamp`) that is no path here is read from the folder KHEPMJ_KS_WORLDS names, as
+    --help says; a name found nowhere is one line naming each place looked."""
+    env = dict(os.environ, KHEPMJ_KS_WORLDS=str(KS_WORLDS))
+    for name in ("lamp.world", "lamp"):
+        out = tmp_path / f"{name}.xml"
+        res = subprocess.run([sys.executable, str(SCRIPT), name, "--out", str(out)], capture_output=True, text=True,
+                             cwd=tmp_path, env=env, timeout=120)
+        assert res.returncode == 0, res.stderr
+        assert out.read_text() == ksworld.convert(ksworld.read_world(_world("lamp")), out.stem).xml
+    res = subprocess.run([sys.executable, str(SCRIPT), "nope.world", "--out", str(tmp_path / "n.xml")],
+                         capture_output=True, text=True, cwd=tmp_path, env=env, timeout=120)
+    assert res.returncode == 2 and "Traceback" not in res.stderr
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: nope.world: no such .world file"), res.stderr
+    assert str(tmp_path / "nope.world") in lines[0] and str(KS_WORLDS / "nope.world") in lines[0]
+    unset = {k: v for k, v in env.items() if k != "KHEPMJ_KS_WORLDS"}
+    res = subprocess.run([sys.executable, str(SCRIPT), "lamp.world", "--out", str(tmp_path / "n.xml")],
+                         capture_output=True, text=True, cwd=tmp_path, env=unset, timeout=120)
+    assert res.returncode == 2 and "KHEPMJ_KS_WORLDS is not set" in res.stderr
+    assert not (tmp_path / "n.xml").exists()
+    assert "KHEPMJ_KS_WORLDS" in _script("--help").stdout

@@ -9,6 +9,7 @@ simulator (x += v cos, y -= v sin) already turns counter-clockwise on the
 screen and carries over unchanged.
 """
 
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -33,6 +34,7 @@ CORK_DIAMETER_MM = 18.5
 LAMP_RADIUS_MM = 17.0  # drawn 34 mm across; a site, never an obstacle
 HEIGHT_MM = 60.0  # bricks and corks stand as tall as paper.xml's walls
 BITMAP_AGREEMENT = 0.9  # below this IoU with its own objects a bitmap is reported
+KS_WORLDS_ENV = "KHEPMJ_KS_WORLDS"  # the folder of the simulator's .world files, for names that are not paths
 NOTICE = (
     "Khepera Simulator, Copyright (c) 1995 Olivier MICHEL,\n"
     "MAGE team, i3S laboratory, CNRS, University of Nice - Sophia Antipolis, FRANCE.\n"
@@ -87,6 +89,22 @@ class Conversion:
 
 
 # --- reading -------------------------------------------------------------------------
+def find_world(name) -> Path:
+    """A .world file: `name` where it is a file, else NAME (and NAME.world for a name without a suffix)
+    in the folder KHEPMJ_KS_WORLDS names; a name found nowhere is one line saying where it looked."""
+    name = Path(name)
+    names = [name] if name.suffix else [name, name.with_name(name.name + ".world")]
+    folder = os.environ.get(KS_WORLDS_ENV)
+    tried = names + ([Path(folder) / n for n in names] if folder and not name.is_absolute() else [])
+    for path in tried:
+        if path.is_file():
+            return path
+    where = ", ".join(str(p.absolute()) for p in tried)
+    if not folder:
+        where += f" ({KS_WORLDS_ENV} is not set; set it to the folder of the .world files, e.g. ../shared/ks-worlds)"
+    raise KhepmjError(f"{name}: no such .world file; looked for {where}")
+
+
 def read_world(path: Path) -> KsWorld:
     """Parse a `.world` file; a malformed or truncated one raises naming the line."""
     path = Path(path)
