@@ -57,7 +57,7 @@ def resolve(args):
     from khepmj.evolution.runs import RunDir
 
     rundir = RunDir.open(args.resume)
-    stored = rundir.config()
+    stored = rundir.config(whole=True)
     cfg = config.build(stored, str(rundir.path / "config.yaml"))
     if args.method is not None or args.config is not None or args.preset is not None or sets:
         if args.method is None and args.config is None and args.preset is None:

@@ -42,6 +42,7 @@ def main(argv=None):
     from khepmj.backends.local import SimulatorSettings, make_backend
     from khepmj.errors import KhepmjError
     from khepmj.evolution.runs import RunDir
+    from khepmj.files import read_npz
     from khepmj.sim.controller import check_genomes
     from khepmj.sim.layouts import load_worlds
     from khepmj.sim.protocol import success_rate
@@ -66,12 +67,12 @@ def main(argv=None):
         model = model or (cfg.get("world") or {}).get("model", "wheeled")
         genome = rundir.best_genome()
     elif args.source.is_file():
-        try:
-            with np.load(args.source, allow_pickle=False) as a:
-                tree = isinstance(a, np.lib.npyio.NpzFile) and is_tree_file(a.files)
-                genome = None if tree else a["genome"]
-        except (OSError, ValueError, KeyError):
-            raise KhepmjError(f"{args.source}: not a controller .npz with a 'genome' array, nor a tree.npz") from None
+        arrays = read_npz(args.source, "a controller .npz nor a tree.npz")
+        tree = is_tree_file(arrays)
+        if not tree and "genome" not in arrays:
+            raise KhepmjError(f"{args.source}: not a controller .npz with a 'genome' array, nor a tree.npz (keys: "
+                              f"{', '.join(arrays) or 'none'})")
+        genome = None if tree else arrays["genome"]
         if tree:
             genome = load_tree(args.source)
             arena, model = arena or ([genome.arena] if genome.arena else None), model or genome.model or None

@@ -43,40 +43,28 @@ def parse_args(argv=None):
 
 def load_source(source: Path):
     """(genome, config dict) of a run folder or a controller .npz, or one clear error."""
-    import numpy as np
-    import yaml
-
     from khepmj.errors import KhepmjError
+    from khepmj.files import read_npz, read_yaml
     from khepmj.sim.tree import is_tree_file
 
     config = {}
     path = source
     if source.is_dir():
         if (source / "config.yaml").is_file():
-            try:
-                config = yaml.safe_load((source / "config.yaml").read_text()) or {}
-            except yaml.YAMLError as exc:
-                raise KhepmjError(f"{source / 'config.yaml'}: not valid YAML ({str(exc).splitlines()[0]})") from None
-            if not isinstance(config, dict):
-                raise KhepmjError(f"{source / 'config.yaml'}: must be a YAML mapping")
+            config = read_yaml(source / "config.yaml")
         path = source / "best.npz"
         if not path.is_file():
             raise KhepmjError(f"run folder {source} has no best.npz: no controller to explain "
                               "(give a run folder that finished a generation, or a controller .npz)")
     elif not source.is_file():
         raise KhepmjError(f"{source}: no such run folder or controller file")
-    try:
-        with np.load(path, allow_pickle=False) as a:
-            keys = a.files if isinstance(a, np.lib.npyio.NpzFile) else []
-            if is_tree_file(keys):
-                raise KhepmjError(f"{path} is a tree already: give the run folder or controller .npz it came from")
-            if "genome" not in keys:
-                raise KhepmjError(f"{path}: not a controller .npz (it has no 'genome' array; keys: "
-                                  f"{', '.join(keys) or 'none'})")
-            genome = a["genome"]
-    except (OSError, ValueError) as exc:
-        raise KhepmjError(f"{path}: not a readable controller .npz ({str(exc).splitlines()[0]})") from None
-    return genome, config
+    arrays = read_npz(path, "a readable controller .npz")
+    if is_tree_file(arrays):
+        raise KhepmjError(f"{path} is a tree already: give the run folder or controller .npz it came from")
+    if "genome" not in arrays:
+        raise KhepmjError(f"{path}: not a controller .npz (it has no 'genome' array; keys: "
+                          f"{', '.join(arrays) or 'none'})")
+    return arrays["genome"], config
 
 
 def main(argv=None) -> int:

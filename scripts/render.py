@@ -18,7 +18,6 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 os.environ.setdefault("PYGLFW_PREVIEW", "1")
@@ -40,6 +39,7 @@ except Exception as exc:  # they raise ImportError, AttributeError or RuntimeErr
 
 from khepmj.cli import common as cli  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
+from khepmj.files import read_npz, read_yaml  # noqa: E402
 from khepmj.fitness import MAX_STEPS  # noqa: E402
 from khepmj.sim.controller import check_genomes  # noqa: E402
 from khepmj.sim.simulator import BatchSimulator  # noqa: E402
@@ -78,35 +78,23 @@ def load_source(source: str) -> tuple:
     if path.is_dir():
         cfg_path = path / "config.yaml"
         if cfg_path.exists():
-            try:
-                config = yaml.safe_load(cfg_path.read_text()) or {}
-            except yaml.YAMLError as exc:
-                raise KhepmjError(f"{cfg_path}: not valid YAML ({str(exc).splitlines()[0]})") from None
-            if not isinstance(config, dict):
-                raise KhepmjError(f"{cfg_path}: must be a YAML mapping")
+            config = read_yaml(cfg_path)
         path = path / "best.npz"
         if not path.exists():
             raise KhepmjError(f"run folder {source} has no best.npz (give a run folder or a controller .npz)")
     elif not path.exists():
         raise KhepmjError(f"source {source} not found (give a run folder holding best.npz or an .npz file)")
-    try:
-        npz = np.load(path)
-    except (OSError, ValueError) as exc:
-        raise KhepmjError(f"{path}: not a readable .npz file ({str(exc).splitlines()[0]})") from None
-    if not isinstance(npz, np.lib.npyio.NpzFile):
-        raise KhepmjError(f"{path}: an .npy array, not an .npz file with the key 'genome'")
-    with npz:
-        if is_tree_file(npz.files):
-            tree = load_tree(path)
-            if tree.arena:
-                config["arena"] = tree.arena
-            if tree.model:
-                config["world"] = {"model": tree.model}
-            return tree, config
-        if "genome" not in npz.files:
-            raise KhepmjError(f"{path} has no key 'genome' (keys: {', '.join(npz.files) or 'none'})")
-        genome = npz["genome"]
-    return check_genomes(genome)[0], config
+    npz = read_npz(path, "an .npz file with the key 'genome'")
+    if is_tree_file(npz):
+        tree = load_tree(path)
+        if tree.arena:
+            config["arena"] = tree.arena
+        if tree.model:
+            config["world"] = {"model": tree.model}
+        return tree, config
+    if "genome" not in npz:
+        raise KhepmjError(f"{path} has no key 'genome' (keys: {', '.join(npz) or 'none'})")
+    return check_genomes(npz["genome"])[0], config
 
 
 def parse_size(text: str) -> tuple[int, int]:

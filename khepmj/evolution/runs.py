@@ -2,7 +2,8 @@
 
 Everything is written atomically (a temporary file, fsync, rename), so a kill at any
 moment leaves the last complete generation readable. Checkpoints are plain numpy
-arrays (npz without pickle): loading one never executes code.
+arrays (npz without pickle): loading one never executes code. Every file is read through
+khepmj.files, so one damaged by other means (a disk filled, a copy cut) is refused in one line.
 """
 
 import csv
@@ -14,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from khepmj import files
 from khepmj.errors import KhepmjError
 from khepmj.evolution.coevolution import LOG_COLUMNS, Evolution, Generation, State, initial_state
 
@@ -23,6 +25,9 @@ PATTERNS = "patterns.csv"
 CHECKPOINT = "checkpoint.npz"
 BEST = "best.npz"
 PATTERN_COLUMNS = ("generation", "pattern", "x_mm", "y_mm", "heading", "difficulty_sum")
+# the sections every run's config.yaml has held (`arenas` came later): one without them was cut short
+CONFIG_SECTIONS = ("method", "seed", "generations", "arena", "world", "evaluation", "robots", "patterns",
+                   "coevolution", "run")
 
 
 def pattern_columns(config: dict) -> tuple[str, ...]:
@@ -83,11 +88,15 @@ class RunDir:
             raise KhepmjError(f"--resume {path}: not a run folder (no {CONFIG} and {LOG})")
         return cls(path)
 
-    def config(self) -> dict:
-        try:
-            return yaml.safe_load((self.path / CONFIG).read_text())
-        except yaml.YAMLError:
-            raise KhepmjError(f"{self.path / CONFIG}: malformed YAML") from None
+    def config(self, whole: bool = False) -> dict:
+        """config.yaml as a dict; whole: it must hold every section RunDir.create writes (to resume a run;
+        a hand-made folder for evaluate or render may hold only some)."""
+        data = files.read_yaml(self.path / CONFIG)
+        missing = [k for k in CONFIG_SECTIONS if k not in data] if whole else []
+        if missing:
+            raise KhepmjError(f"{self.path / CONFIG}: has no {', '.join(missing)} (every run's config.yaml holds "
+                              f"{', '.join(CONFIG_SECTIONS)}): {files.CUT}")
+        return data
 
     def save(self, state: State, gen: Generation) -> None:
         """After a generation: log row, patterns, best controller, then the checkpoint."""
@@ -101,8 +110,7 @@ class RunDir:
         atomic_write(self.path / CHECKPOINT, _npz_bytes(state.arrays()))
 
     def _pattern_header(self) -> list[str]:
-        with open(self.path / PATTERNS) as f:
-            return f.readline().strip().split(",")
+        return files.read_csv(self.path / PATTERNS)[0]
 
     def _append(self, name, rows):
         # rewrite whole: the file stays valid at every instant
@@ -116,43 +124,54 @@ class RunDir:
         path = self.path / CHECKPOINT
         if not path.exists():
             return None
+        arrays = files.read_npz(path, "a checkpoint")
         try:
-            with np.load(path, allow_pickle=False) as a:
-                return State.from_arrays({k: a[k] for k in a.files})
-        except (OSError, ValueError, KeyError) as exc:
-            raise KhepmjError(f"{path}: unreadable checkpoint ({exc})") from None
+            return State.from_arrays(arrays)
+        except KeyError as exc:
+            raise KhepmjError(f"{path}: not a checkpoint: it has no {exc} array ({files.CUT})") from None
 
     def truncate(self, generations: int) -> None:
         """Drop log and pattern rows past the checkpoint (a kill between the two writes).
 
-        Refuses a log that lacks rows before the checkpoint (log.csv replaced by an older copy, for
-        example by a checkout, while checkpoint.npz went on): resuming would leave a log with a
-        hole, and every figure read off it wrong."""
+        Refuses a log or patterns that lack rows before the checkpoint (log.csv replaced by an older
+        copy, for example by a checkout, while checkpoint.npz went on; or cut short): resuming would
+        leave a log with a hole, and every figure read off it wrong. Both are read, and checked, before
+        either is written."""
+        kept = {}
         for name in (LOG, PATTERNS):
             path = self.path / name
-            lines = path.read_text().splitlines(keepends=True)
-            kept = [lines[0]] + [ln for ln in lines[1:] if int(ln.split(",", 1)[0]) < generations]
-            if name == LOG and [int(ln.split(",", 1)[0]) for ln in kept[1:]] != list(range(generations)):
-                raise KhepmjError(f"{path}: holds {len(kept) - 1} of the {generations} generations before "
-                                  f"{CHECKPOINT} (the log was replaced or cut): the run cannot resume "
-                                  f"with a complete log; start it again in a new folder")
-            if len(kept) != len(lines):
-                atomic_write(path, "".join(kept).encode())
+            rows = self.log() if name == LOG else self.patterns()
+            before = [int(float(r["generation"])) < generations for r in rows]
+            done = [int(float(r["generation"])) for r, b in zip(rows, before) if b]
+            if (done if name == LOG else sorted(set(done))) != list(range(generations)):
+                what = "generations" if name == LOG else "generations' patterns"
+                raise KhepmjError(f"{path}: holds {len(set(done))} of the {generations} {what} before {CHECKPOINT} "
+                                  "(the file was replaced or cut): the run cannot resume with a complete log; "
+                                  "start it again in a new folder")
+            lines = files.read_text(path).splitlines(keepends=True)
+            kept[name] = (len(lines), [lines[0]] + [ln for ln, b in zip(lines[1:], before) if b])
+        for name, (n, lines) in kept.items():
+            if len(lines) != n:
+                atomic_write(self.path / name, "".join(lines).encode())
 
     def log(self) -> list[dict]:
-        with open(self.path / LOG) as f:
-            return list(csv.DictReader(f))
+        header, rows = files.read_csv(self.path / LOG)
+        unknown = [c for c in header if c not in LOG_COLUMNS]
+        if unknown:
+            raise KhepmjError(f"{self.path / LOG}: unknown column {unknown[0]!r} (columns: {', '.join(LOG_COLUMNS)})")
+        return rows
 
     def patterns(self) -> list[dict]:
-        with open(self.path / PATTERNS) as f:
-            return list(csv.DictReader(f))
+        return files.read_csv(self.path / PATTERNS)[1]
 
     def best_genome(self) -> np.ndarray:
         path = self.path / BEST
         if not path.exists():
             raise KhepmjError(f"{self.path}: no {BEST} yet (the run has not finished a generation)")
-        with np.load(path, allow_pickle=False) as a:
-            return a["genome"]
+        arrays = files.read_npz(path, "a controller .npz")
+        if "genome" not in arrays:
+            raise KhepmjError(f"{path}: has no 'genome' array (keys: {', '.join(arrays) or 'none'}; {files.CUT})")
+        return arrays["genome"]
 
 
 def open_state(rundir: RunDir, cfg, world) -> State:

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from khepmj.errors import KhepmjError
+from khepmj.files import read_npz
 from khepmj.world import motion
 
 N_FEATURES = 16
@@ -156,13 +157,9 @@ def is_tree_file(keys) -> bool:
 def load(path) -> TreeController:
     """A tree.npz, or one clear error naming the file."""
     path = Path(path)
-    try:
-        with np.load(path, allow_pickle=False) as a:
-            if not isinstance(a, np.lib.npyio.NpzFile) or not is_tree_file(a.files):
-                raise KhepmjError(f"{path}: not a tree .npz (needs the arrays {', '.join(KEYS)})")
-            arrays = {k: a[k] for k in a.files}
-    except (OSError, ValueError) as exc:
-        raise KhepmjError(f"{path}: not a readable tree .npz ({str(exc).splitlines()[0]})") from None
+    arrays = read_npz(path, "a tree .npz")
+    if not is_tree_file(arrays):
+        raise KhepmjError(f"{path}: not a tree .npz (needs the arrays {', '.join(KEYS)})")
     try:
         return from_arrays(arrays)
     except KhepmjError as exc:

@@ -243,7 +243,7 @@ def run_cell(root: Path, cfg: config.Config, d: Definition, world: World, backen
 def check_cell(rundir: RunDir, cfg: config.Config, fp: str) -> None:
     """A cell resumes only with the study's config and the simulator that started it."""
     # through the config's own defaults: a cell started before a key existed resumes at its default
-    stored = config.flatten(config.build(rundir.config() or {}, str(rundir.path / "config.yaml")).to_dict())
+    stored = config.flatten(config.build(rundir.config(whole=True), str(rundir.path / "config.yaml")).to_dict())
     want = config.flatten(cfg.to_dict())
     for key in want:
         if not key.startswith("run.") and stored.get(key) != want[key]:

@@ -1,0 +1,90 @@
+"""The files of a run folder read back, each refused in one line naming it when it is damaged.
+
+A file cut short (a disk filled, a copy interrupted) or not what khepmj writes raises
+KhepmjError naming the file and what is wrong, never zipfile's, numpy's, yaml's or csv's own
+exception. Every file khepmj writes ends with a line break or is a whole zip archive, so a
+text file that stops mid-line was cut.
+"""
+
+import csv
+import io
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from khepmj.errors import KhepmjError
+
+CUT = "cut short or damaged"
+
+
+def read_npz(path, what: str = "an .npz file") -> dict[str, np.ndarray]:
+    """Every array of an .npz (no pickles), read whole so that a damaged member fails here."""
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as a:
+            if not isinstance(a, np.lib.npyio.NpzFile):
+                raise KhepmjError(f"{path}: an .npy array, not {what}")
+            return {k: a[k] for k in a.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as exc:
+        # np.load names a file that is no zip at all a pickle it will not load: say what it is
+        reason = "not a zip archive" if "pickle" in str(exc) or "zip file" in str(exc) else _first_line(exc)
+        raise KhepmjError(f"{path}: not {what} ({CUT}: {reason})") from None
+
+
+def read_text(path) -> str:
+    """A text file khepmj wrote: whole (ending with a line break, or empty) and readable."""
+    path = Path(path)
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError:
+        raise KhepmjError(f"{path}: not a text file ({CUT})") from None
+    except OSError as exc:
+        raise KhepmjError(f"{path}: cannot be read ({_first_line(exc)})") from None
+    if text and not text.endswith("\n"):
+        raise KhepmjError(f"{path}: {CUT}: it stops in the middle of a line (a file khepmj writes ends with a "
+                          "line break)")
+    return text
+
+
+def read_yaml(path) -> dict:
+    """A YAML mapping (an empty file is an empty one)."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(read_text(path))
+    except yaml.YAMLError as exc:
+        raise KhepmjError(f"{path}: malformed YAML ({_first_line(exc)})") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise KhepmjError(f"{path}: must be a YAML mapping of keys to values, not a {type(data).__name__}")
+    return data
+
+
+def read_csv(path, columns=None) -> tuple[list[str], list[dict]]:
+    """A CSV of numbers with a header: (its columns, one dict of strings per row). columns: the header
+    it must have (None: any whose first column is 'generation')."""
+    path = Path(path)
+    try:
+        rows = list(csv.reader(io.StringIO(read_text(path))))
+    except csv.Error as exc:
+        raise KhepmjError(f"{path}: not a CSV file ({CUT}: {_first_line(exc)})") from None
+    header = rows[0] if rows else []
+    if (columns is not None and header != list(columns)) or (columns is None and header[:1] != ["generation"]):
+        want = ",".join(columns) if columns is not None else "generation,..."
+        raise KhepmjError(f"{path}: its header is {','.join(header) or 'missing'!r}, not {want!r} ({CUT}?)")
+    for n, row in enumerate(rows[1:], start=2):
+        if len(row) != len(header):
+            raise KhepmjError(f"{path} line {n}: {len(row)} fields, the header has {len(header)} ({CUT})")
+        for key, value in zip(header, row):
+            try:
+                float(value)
+            except ValueError:
+                raise KhepmjError(f"{path} line {n}: {key} = {value!r} is not a number ({CUT})") from None
+    return header, [dict(zip(header, row)) for row in rows[1:]]
+
+
+def _first_line(exc: Exception) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else type(exc).__name__
