@@ -21,3 +21,8 @@ def fitness(distance_mm, steps, reached, max_steps: int = MAX_STEPS) -> np.ndarr
     n = np.asarray(steps, dtype=float)
     bonus = (max_steps - n) ** 2 * C + D
     return base + np.where(reached, bonus, 0.0)
+
+
+def f_max(max_steps: int = MAX_STEPS) -> float:
+    """F_MAX, the highest fitness a robot can score: the goal reached at step 0 (148 at 2000 steps)."""
+    return float(fitness(0.0, 0, True, max_steps))

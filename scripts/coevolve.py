@@ -115,21 +115,24 @@ def main(argv=None):
                                  cfg.world.model, arenas=tuple(cfg.arenas))
     backend = make_backend(cfg.run.backend, settings, cfg.run.threads, cfg.run.ray_address, worlds,
                            cfg.run.ray_actors)
-    progress = Progress(cfg.generations, state.generation, enabled=not args.no_progress)
     if args.preset in config.PRESET_NOTES:
         print(config.PRESET_NOTES[args.preset].format(method=cfg.method), file=sys.stderr)
     print(f"method {cfg.method} ({cfg.coevolution.scheme}), {cfg.robots.population} robots, "
           f"{cfg.patterns.population} patterns, {cfg.generations} generations -> {rundir.path}",
-          file=sys.stderr)
+          file=sys.stderr, flush=True)
+    # after the header, which would break a bar drawn before it
+    progress = Progress(cfg.generations, state.generation, enabled=not args.no_progress)
     t0 = time.perf_counter()
     try:
         state = evolve(cfg, worlds, rundir, state, backend.evaluate, progress.update)
     finally:
         progress.close()
         backend.close()
-    video = finish(cfg, worlds, rundir, state, args.video or cfg.run.video, plots)
-    print(f"done: best fitness {state.best_fitness:.2f} after {state.generation} generations "
-          f"({time.perf_counter() - t0:.1f} s); results in {rundir.path}", file=sys.stderr)
+    video = finish(cfg, worlds, rundir, state, args.video or cfg.run.video, plots, not args.no_progress)
+    # the bar's measure: the score the saved best controller was chosen by (State.best_fitness is it)
+    print(f"done: best_selection {state.best_fitness:.2f} (best.npz's score, log.csv's best_selection) after "
+          f"{state.generation} generations ({time.perf_counter() - t0:.1f} s); results in {rundir.path}",
+          file=sys.stderr)
     look = [("evolution.png", "best and mean fitness over the generations (the paper's Fig. 6/7)"),
             ("grid.png" if cfg.run.grid_png else None, "the 100 test starts, coloured by success"),
             ("best.mp4" if video else None, "the best controller driving from a few test starts")]
@@ -146,13 +149,13 @@ def grid_names(worlds) -> list[str]:
     return ["grid.png"] + [f"grid-{i + 1}-{Path(w.arena_path).stem}.png" for i, w in enumerate(worlds) if i > 0]
 
 
-def finish(cfg, worlds, rundir, state, video, plots):
+def finish(cfg, worlds, rundir, state, video, plots, progress: bool = False):
     import numpy as np
 
     world = worlds[0]
     log = rundir.log()
     title = f"method {cfg.method}"
-    plots.evolution_curve(log, rundir.path / "evolution.png", title)
+    plots.evolution_curve(log, rundir.path / "evolution.png", title, cfg.evaluation.max_steps)
     last = [r for r in rundir.patterns() if int(r["generation"]) == int(log[-1]["generation"])]
     pats = np.array([[float(r["x_mm"]), float(r["y_mm"]), float(r["heading"])] for r in last])
     plots.patterns_figure(world, pats, rundir.path / "patterns.png", f"{title}: final evaluation patterns")
@@ -173,7 +176,7 @@ def finish(cfg, worlds, rundir, state, video, plots):
             lamps = GRID_LAMPS if cfg.patterns.any_goal else None
             for w, s, name in zip(worlds, sims, grid_names(worlds)):
                 res = render.write_grid_png(state.best, w, rundir.path / name, trials=cfg.run.grid_trials,
-                                            seed=cfg.seed, simulator=s, lamps=lamps)
+                                            seed=cfg.seed, simulator=s, lamps=lamps, progress=progress)
                 on = f" on {Path(w.arena_path).stem}" if len(worlds) > 1 else ""
                 print(f"success rate of the best controller{on}: {res['success_rate']:.2f} "
                       f"({cfg.run.grid_trials} trials{f' x {lamps} lamps' if lamps else ''}; "
@@ -182,7 +185,7 @@ def finish(cfg, worlds, rundir, state, video, plots):
             r = cfg.run
             render.write_video(state.best, world, rundir.path / "best.mp4", starts=r.video_starts,
                                max_steps=ev.max_steps, size=(r.video_size, r.video_size), every=r.video_every,
-                               seed=cfg.seed, simulator=sim)
+                               seed=cfg.seed, simulator=sim, progress=progress)
     return video
 
 

@@ -35,7 +35,7 @@ import numpy as np
 from khepmj.config import Config
 from khepmj.evolution import ga, hall_of_fame
 from khepmj.evolution.patterns import PatternSpace, pairwise_mm
-from khepmj.fitness import fitness
+from khepmj.fitness import f_max
 from khepmj.sim.controller import GENOME_LENGTH
 from khepmj.sim.simulator import Jobs
 from khepmj.world.noise import derive_seed
@@ -44,11 +44,6 @@ from khepmj.world.world import World
 LOG_COLUMNS = ("generation", "evaluations", "best_fitness", "mean_fitness", "best_selection",
                "pattern_best", "pattern_mean", "pattern_spread_mm", "reached_fraction", "unstable",
                "archive_size", "wall_seconds")
-
-
-def f_max(max_steps: int) -> float:
-    """The highest fitness a robot can score: the goal reached at step 0 (148 at 2000 steps)."""
-    return float(fitness(0.0, 0, True, max_steps))
 
 
 def nan_mean(values: np.ndarray, axis: int) -> np.ndarray:

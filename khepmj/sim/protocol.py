@@ -20,7 +20,8 @@ own lamp first (farthest-point order over the free cells: fixed by the arena alo
 import numpy as np
 
 from khepmj.errors import KhepmjError
-from khepmj.sim.simulator import GOAL_RADIUS_MM, BatchSimulator, Jobs
+from khepmj.progress import stage
+from khepmj.sim.simulator import GOAL_RADIUS_MM, BatchSimulator, Jobs, Outcomes
 from khepmj.sim.tree import TreeController
 from khepmj.world.noise import derive_seed
 from khepmj.world.world import World
@@ -29,6 +30,7 @@ GRID = np.arange(50.0, 1000.0, 100.0)
 GOLDEN_ANGLE = np.pi * (3.0 - np.sqrt(5.0))
 GOAL_MARGIN_MM = 50.0     # beyond the goal radius: at least 10 forward steps to the goal
 MIN_SEPARATION_MM = 10.0  # two forward steps: no two test starts closer
+TRIAL_JOBS = len(GRID) ** 2  # one trial: a run from each of the 100 start points
 
 
 def test_points(world: World, goal_radius_mm: float = GOAL_RADIUS_MM, goal_mm=None) -> np.ndarray:
@@ -104,13 +106,16 @@ def lamp_positions(world: World, n: int, goal_radius_mm: float = GOAL_RADIUS_MM)
 
 
 def lamp_success_rate(genome, world: World, lamps: int, trials: int = 10, seed: int = 0, evaluate=None,
-                      goal_radius_mm: float = GOAL_RADIUS_MM) -> dict:
+                      goal_radius_mm: float = GOAL_RADIUS_MM, progress: bool = False) -> dict:
     """The test for each of `lamps` lamp positions (lamp_positions), in one batch: the overall rate
-    and, per lamp, its position, rate and per-start-point success counts."""
+    and, per lamp, its position, rate and per-start-point success counts. progress: show it on
+    stderr (khepmj.progress.stage), the batch then run in parts of one trial."""
     positions = lamp_positions(world, lamps, goal_radius_mm)
     parts = [test_jobs(world, trials, seed, goal_radius_mm=goal_radius_mm, goal_mm=p, lamp=j)
              for j, p in enumerate(positions)]
-    out = evaluate(np.atleast_2d(genome), Jobs.concatenate(parts))
+    n = len(positions)
+    name = f"success test on {world.arena_path.name}, {n} lamp{'s' * (n > 1)} x {trials} trials x 100 starts"
+    out = _evaluate(evaluate, np.atleast_2d(genome), Jobs.concatenate(parts), name, progress)
     reached = out.reached.reshape(len(positions), trials, -1)
     per_lamp = [{"lamp_mm": p.tolist(), "success_rate": float(r.mean()),
                  "per_point": r.sum(axis=0).astype(int).tolist(),
@@ -120,13 +125,14 @@ def lamp_success_rate(genome, world: World, lamps: int, trials: int = 10, seed: 
 
 def success_rate(genome, world: World | None = None, trials: int = 10, seed: int = 0,
                  simulator: BatchSimulator | None = None, evaluate=None,
-                 goal_radius_mm: float | None = None) -> dict:
+                 goal_radius_mm: float | None = None, progress: bool = False) -> dict:
     """reached / (100 x trials), the per-trial rates and the per-start-point success counts.
 
     genome: an MLP genome or a khepmj.sim.tree.TreeController.
 
     `evaluate(genomes, jobs) -> Outcomes` may replace the local simulator (e.g. a backend);
     the goal radius is the simulator's, else `goal_radius_mm` (default GOAL_RADIUS_MM).
+    progress: show it on stderr (khepmj.progress.stage), the batch then run in parts of one trial.
     """
     if simulator is None and evaluate is None:
         simulator = BatchSimulator(world or World())
@@ -134,8 +140,9 @@ def success_rate(genome, world: World | None = None, trials: int = 10, seed: int
     if goal_radius_mm is None:
         goal_radius_mm = simulator.goal_radius_mm if simulator is not None else GOAL_RADIUS_MM
     jobs = test_jobs(world, trials, seed, goal_radius_mm=goal_radius_mm)
-    run = evaluate or simulator.evaluate
-    out = run(genome if isinstance(genome, TreeController) else np.atleast_2d(genome), jobs)
+    controllers = genome if isinstance(genome, TreeController) else np.atleast_2d(genome)
+    name = f"success test on {world.arena_path.name}, {trials} trials x 100 starts"
+    out = _evaluate(evaluate or simulator.evaluate, controllers, jobs, name, progress)
     reached = out.reached.reshape(trials, -1)
     return {
         "success_rate": float(reached.mean()),
@@ -144,6 +151,19 @@ def success_rate(genome, world: World | None = None, trials: int = 10, seed: int
         "points": test_points(world, goal_radius_mm).tolist(),
         "trials": int(trials),
     }
+
+
+def _evaluate(evaluate, controllers, jobs: Jobs, name: str, progress: bool):
+    """evaluate(controllers, jobs): in one batch, or with progress in parts of one trial (a job's
+    outcome depends on the job alone, so the parts give the same answer)."""
+    if not progress:
+        return evaluate(controllers, jobs)
+    parts = []
+    with stage(name, len(jobs), "runs") as bar:
+        for k in range(0, len(jobs), TRIAL_JOBS):
+            parts.append(evaluate(controllers, jobs.take(slice(k, k + TRIAL_JOBS))))
+            bar.update(len(parts[-1].reached))
+    return Outcomes.concatenate(parts)
 
 
 # "test" here is the paper's word, not pytest's: keep pytest from collecting these

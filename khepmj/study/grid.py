@@ -231,7 +231,8 @@ def run_cell(root: Path, cfg: config.Config, d: Definition, world: World, backen
     progress.start(name, state.generation, cfg.generations)
     state = evolve(cfg, world, rundir, state, backend.evaluate, progress.generation)
     t1 = time.perf_counter()
-    res = success_rate(rundir.best_genome(), world, d.test_trials, d.test_seed, evaluate=backend.evaluate)
+    res = success_rate(rundir.best_genome(), world, d.test_trials, d.test_seed, evaluate=backend.evaluate,
+                       progress=progress.enabled)
     res = {"success_rate": res["success_rate"], "trials": res["trials"], "test_seed": d.test_seed,
            "generations": state.generation, "test_wall_seconds": round(time.perf_counter() - t1, 3),
            "per_trial": res["per_trial"], "per_point": res["per_point"], "points": res["points"]}

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Polygon
 
 from khepmj.world.sensors import LIGHT_RANGE_MM
@@ -28,16 +29,20 @@ def plan_bounds_mm(world: World) -> tuple[np.ndarray, np.ndarray]:
     return lows.min(axis=0), highs.max(axis=0)
 
 
-def grid_figure(world: World, result: dict, paths: list) -> Figure:
-    """Start points coloured by success count (result from protocol.success_rate), paths on top.
+def grid_figure(world: World, result: dict, paths: list, goal_radius_mm: float | None = None) -> Figure:
+    """Start points coloured by success count (result from protocol.success_rate), paths on top, and
+    a legend below saying what each mark is; goal_radius_mm: the goal circle around each lamp tested.
 
     A result of protocol.lamp_success_rate (several lamps) colours each start by its successes over
     all lamps (the starts of the first lamp's test drawn; the others differ only near their lamps)
     and draws the lamps tested, numbered, with each one's rate."""
-    figure = Figure(figsize=(6.4, 5.6), dpi=100)
-    ax = figure.add_subplot()
+    figure = Figure(figsize=(6.4, 6.0), dpi=100)
+    ax = figure.add_axes((0.08, 0.2, 0.8, 0.74))  # room below for the legend
     lamps = result.get("lamps")
     draw_arena(ax, world, goal=lamps is None)
+    goals = [world.goal_mm] if lamps is None else [lamp["lamp_mm"] for lamp in lamps]
+    for goal in goals if goal_radius_mm else []:
+        ax.add_patch(Circle(goal, goal_radius_mm, fill=False, color="darkgoldenrod", lw=1.2, zorder=4))
     if lamps is not None:
         points = np.asarray(lamps[0]["points"])
         counts = np.sum([lamp["per_point"] for lamp in lamps], axis=0)
@@ -64,7 +69,27 @@ def grid_figure(world: World, result: dict, paths: list) -> Figure:
     tested = f"{len(lamps)} lamps x {result['trials'] // len(lamps)} trials" if lamps else f"{result['trials']} trials"
     ax.set_title(f"{world.arena_path.name}: success rate {100 * result['success_rate']:.1f} % "
                  f"({tested} x {len(points)} starts)", fontsize=10)
+    _legend(ax, bool(len(paths)), goal_radius_mm, lamps is not None)
     return figure
+
+
+def _legend(ax, paths: bool, goal_radius_mm: float | None, several: bool) -> None:
+    """What the marks of grid_figure are, in a legend under the picture."""
+    lamp = "lamps tested (number: success rate)" if several else "the lamp: the goal"
+    marks = [(Line2D([], [], ls="", marker="o", mfc="yellowgreen", mec="black", ms=7),
+              "test start: colour = goals reached (bar)"),
+             (Line2D([], [], color="black", lw=1), "its heading at the start"),
+             (Line2D([], [], ls="", marker="*", color="gold", mec="darkgoldenrod", ms=12), lamp)]
+    if goal_radius_mm:
+        marks.append((Line2D([], [], ls="", marker="o", mfc="none", mec="darkgoldenrod", ms=11),
+                      f"goal: within {goal_radius_mm:g} mm of the lamp"))
+    if not several:
+        marks.append((Line2D([], [], ls="--", color="goldenrod", lw=1),
+                      f"the lamp's light range ({LIGHT_RANGE_MM:g} mm)"))
+    if paths:
+        marks += [(Line2D([], [], color="tab:blue", lw=1.2, marker="o", ms=3, markevery=[-1]),
+                   "a path (trial 0) and where it ended")]
+    ax.legend(*zip(*marks), loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, fontsize=7, frameon=False)
 
 
 def save_png(figure: Figure, path: Path) -> None:
