@@ -1,12 +1,18 @@
-"""Seconds per video frame: posing, drawing the trail, rendering, captioning, encoding.
+"""Milliseconds per video frame, the trail drawn both ways (khepmj.viz.trail): "geoms" (boxes in the
+MuJoCo scene, the old way) and "overlay" (painted over the rendered picture, the default).
 
-  python scripts/bench_render.py [--frames 50] [--sizes 480x480 320x240]
+  python scripts/bench_render.py [--frames 50] [--sizes 480x480 320x240] [--json docs/bench-render.json]
 
-Prints the median over --frames frames per size, for a frame with a 2000-step trail
-(the most expensive) and for the whole write_video pipeline (H.264 included).
+Per size, the median over --frames frames with a TRAIL_POINTS-point trail (a 2000-step path, the
+most expensive), each frame drawn both ways one after the other (in turn first) so that a busy
+machine slows both alike; the bare frame (pose and render, no trail); the overlay's own painting;
+and the whole write_video pipeline per frame both ways: a 2000-step run filmed in --frames frames
+(its trail growing to TRAIL_POINTS points), the simulation, the view's set-up and H.264 included.
 """
 
 import argparse
+import datetime
+import json
 import os
 import sys
 import tempfile
@@ -18,48 +24,68 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from khepmj.cli import common as cli  # noqa: E402
-from khepmj.viz import gl, render
+from khepmj.viz import gl, render, trail  # noqa: E402
 from khepmj.world.world import World  # noqa: E402
+
+
+def _ms(fn, *args) -> float:
+    start = time.perf_counter()
+    fn(*args)
+    return 1000 * (time.perf_counter() - start)
 
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--frames", type=int, default=50)
     p.add_argument("--sizes", nargs="+", default=["480x480", "320x240"])
+    p.add_argument("--json", type=Path, help="also write the figures here")
     args = p.parse_args()
     backend = gl.choose()
     world = World("paper")
-    # a long synthetic path: the trail holds its full TRAIL_POINTS segments
     t = np.linspace(0.0, 1.0, 2001)
     path = np.column_stack([100 + 800 * t, 500 + 300 * np.sin(6 * t), np.full_like(t, 0.3)])
-    print(f"MUJOCO_GL={backend}, {os.cpu_count()} CPUs, median of {args.frames} frames")
+    genome = np.zeros(323)
+    genome[289:] = 1.0  # drives forward
+    load = os.getloadavg()
+    print(f"MUJOCO_GL={backend}, {os.cpu_count()} CPUs, load average {load[0]:.1f}, median of {args.frames} frames")
+    sizes = {}
     for text in args.sizes:
         width, height = (int(v) for v in text.split("x"))
-        view = render.TopDownView(world, (width, height))
-        steps = np.linspace(1000, 2000, args.frames).astype(int)
-        times = []
-        for step in steps:
-            start = time.perf_counter()
-            view.frame(path, int(step))
-            times.append(time.perf_counter() - start)
-        bare = []
-        for _ in range(args.frames):
-            start = time.perf_counter()
-            view.pose(*path[0])
+        views = {kind: render.TopDownView(world, (width, height), kind) for kind in trail.TRAILS}
+        ms = {"bare": [], "geoms": [], "overlay": [], "overlay_painting": []}
+        for i, step in enumerate(np.linspace(1000, 2000, args.frames).astype(int)):
+            for kind in trail.TRAILS[::1 if i % 2 else -1]:
+                ms[kind].append(_ms(views[kind].frame, path, int(step)))
+            view = views["overlay"]
+            view.pose(*path[step])
             view.renderer.update_scene(view.data, view.camera)
-            view.renderer.render()
-            bare.append(time.perf_counter() - start)
-        view.close()
+            ms["bare"].append(_ms(view.renderer.render))
+            rgb, depth = trail.render_with_depth(view.renderer)
+            ms["overlay_painting"].append(_ms(view.overlay.draw, rgb, depth, path[:step + 1]))
+        for view in views.values():
+            view.close()
+        figures = {f"{k}_ms": round(float(np.median(v)), 2) for k, v in ms.items()}
         with tempfile.TemporaryDirectory() as tmp:
-            genome = np.zeros(323)
-            genome[289:] = 1.0  # drives forward
-            start = time.perf_counter()
-            n = render.write_video(genome, world, Path(tmp) / "b.mp4", starts=np.array([[150.0, 480.0, 0.3]]),
-                                   max_steps=args.frames - 1, size=(width, height), every=1, hold_s=0)
-            whole = (time.perf_counter() - start) / n
-        print(f"{text}: {1000 * np.median(bare):.1f} ms bare frame, {1000 * np.median(times):.1f} ms "
-              f"with a {render.TRAIL_POINTS}-point trail, {1000 * whole:.1f} ms per frame in write_video "
-              f"({n} frames, short trail, simulation and H.264 included)")
+            for kind in trail.TRAILS:
+                start = time.perf_counter()
+                n = render.write_video(genome, world, Path(tmp) / "b.mp4", starts=np.array([[150.0, 480.0, 0.3]]),
+                                       max_steps=2000, size=(width, height), every=2000 // args.frames, hold_s=0,
+                                       trail=kind)
+                figures[f"write_video_{kind}_ms"] = round(1000 * (time.perf_counter() - start) / n, 2)
+        figures["geoms_over_overlay"] = round(figures["geoms_ms"] / figures["overlay_ms"], 2)
+        figures["overlay_over_bare"] = round(figures["overlay_ms"] / figures["bare_ms"], 2)
+        sizes[text] = figures
+        print(f"{text}: {figures['bare_ms']:.1f} ms bare frame; with a {trail.TRAIL_POINTS}-point trail "
+              f"{figures['geoms_ms']:.1f} ms as geoms, {figures['overlay_ms']:.1f} ms as overlay "
+              f"({figures['geoms_over_overlay']:.2f}x; painting {figures['overlay_painting_ms']:.1f} ms); "
+              f"write_video {figures['write_video_geoms_ms']:.1f} -> {figures['write_video_overlay_ms']:.1f} ms "
+              f"per frame ({n} frames of a 2000-step run, simulation and H.264 included)")
+    if args.json:
+        args.json.write_text(json.dumps({
+            "date": datetime.date.today().isoformat(), "command": "python " + " ".join(sys.argv),
+            "gl": backend, "cpus": os.cpu_count(), "load_average_before": [round(v, 2) for v in load],
+            "load_average_after": [round(v, 2) for v in os.getloadavg()], "frames": args.frames,
+            "trail_points": trail.TRAIL_POINTS, "sizes": sizes}, indent=1) + "\n")
     return 0
 
 

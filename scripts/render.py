@@ -68,6 +68,7 @@ def parse_args(argv=None) -> argparse.Namespace:
                    help="one frame per K control steps (default %(default)s)")
     p.add_argument("--trials", type=int, default=10, help="trials per start point for --grid-png")
     p.add_argument("--seed", type=int, default=0, help="noise seed")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar or lines on stderr")
     return p.parse_args(argv)
 
 
@@ -142,11 +143,12 @@ def main(argv=None) -> int:
     if args.out:
         starts = parse_starts(args.starts, world)
         frames = render.write_video(genome, world, args.out, starts=starts, size=parse_size(args.size),
-                                    fps=args.fps, every=args.every, seed=args.seed, simulator=sim)
+                                    fps=args.fps, every=args.every, seed=args.seed, simulator=sim,
+                                    progress=not args.no_progress)
         print(f"wrote {args.out}: {frames} frames at {args.fps:g} fps")
     if args.grid_png:
         result = render.write_grid_png(genome, world, args.grid_png, trials=args.trials, seed=args.seed,
-                                       simulator=sim)
+                                       simulator=sim, progress=not args.no_progress)
         print(f"wrote {args.grid_png}: success rate {100 * result['success_rate']:.1f} % "
               f"over {args.trials} trials")
     return 0

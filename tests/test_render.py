@@ -142,3 +142,43 @@ def test_missing_gl_names_the_debian_package(forward, tmp_path, monkeypatch):
     assert_one_line_error(done, "libegl1", "MUJOCO_GL=glfw")
     done = run_script(npz, "--out", tmp_path / "x.mp4", "--steps", "2", env={"MUJOCO_GL": "bogus"})
     assert_one_line_error(done, "libosmesa6", "MUJOCO_GL=bogus")
+
+
+@pytest.fixture(scope="module")
+def long_path():
+    """A 2000-step curve over the paper arena's open floor: the trail holds its full TRAIL_POINTS."""
+    t = np.linspace(0.0, 1.0, 2001)
+    return np.column_stack([100 + 800 * t, 500 + 300 * np.sin(6 * t), np.full_like(t, 0.3)])
+
+
+@pytest.mark.parametrize("size", [(480, 480), (96, 64)])
+def test_the_overlay_trail_looks_as_the_geoms_trail(long_path, size):
+    """The trail painted over the picture (the default) shows what the boxes in the scene show: as much
+    colour on the same pixels, and none on the robot."""
+    from khepmj.world.world import World
+
+    world = World("paper")
+    frames = {}
+    for trail in ("geoms", "overlay"):
+        view = render.TopDownView(world, size, trail)
+        frames[trail] = view.frame(long_path, 1500).astype(int)
+        bare = view.frame(long_path[1500:1501], 0).astype(int)  # the robot where it stands, no trail
+        view.close()
+    ink = {k: np.abs(f - bare).sum(axis=-1) for k, f in frames.items()}  # the trail and the start mark
+    assert 0.75 < ink["overlay"].sum() / ink["geoms"].sum() < 1.33, {k: v.sum() for k, v in ink.items()}
+    seen = ink["geoms"] > 40
+    assert seen.sum() > 3 and (ink["overlay"][seen] > 15).mean() > 0.9  # where the boxes show, the line does
+    robot = (bare[..., 1] - bare[..., 0] > 25) & (bare[..., 1] - bare[..., 2] > 15)
+    assert robot.sum() > 3 and np.array_equal(frames["overlay"][robot], bare[robot])
+
+
+def test_a_view_refuses_an_unknown_trail(corner_world):
+    with pytest.raises(KhepmjError, match="overlay, geoms"):
+        render.TopDownView(corner_world, (32, 32), "lines")
+
+
+def test_a_video_with_progress_says_so_on_stderr(corner_world, forward, tmp_path, capsys):
+    n = render.write_video(forward, corner_world, tmp_path / "p.mp4", starts=START, max_steps=10, size=(32, 32),
+                           every=2, hold_s=0.1, progress=True)
+    err = capsys.readouterr().err.splitlines()
+    assert err == [f"video p.mp4: {n} frames, started", err[1]] and err[1].startswith(f"video p.mp4: done, {n} frames")

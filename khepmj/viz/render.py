@@ -2,7 +2,7 @@
 
 Nothing here steps physics: `record` asks BatchSimulator for trajectories, and each
 frame sets the robot's free joint to a recorded pose (mj_kinematics), renders the
-arena from a top-down camera with the path so far as a fading trail of user geoms,
+arena from a top-down camera with the path so far as a fading trail (khepmj.viz.trail),
 and writes the step count and fitness on the frame. Frames stream into ffmpeg
 (imageio-ffmpeg's binary): H.264 yuv420p for .mp4, a per-frame palette for .gif.
 write_grid_png runs the 100-start success test and draws it (khepmj.viz.pictures).
@@ -19,12 +19,14 @@ from PIL import Image, ImageDraw, ImageFont
 
 from khepmj.errors import KhepmjError
 from khepmj.fitness import MAX_STEPS, fitness
+from khepmj.progress import stage
 from khepmj.sim.protocol import lamp_success_rate, success_rate, test_jobs, test_points
 from khepmj.sim.simulator import BatchSimulator, Jobs, Outcomes
 from khepmj.sim.tree import TreeController
 from khepmj.sim.visits import visit
 from khepmj.viz import gl
 from khepmj.viz.pictures import grid_figure, plan_bounds_mm, save_png
+from khepmj.viz.trail import TRAILS, Overlay, add_box, add_geoms, render_with_depth
 from khepmj.world.noise import derive_seed
 from khepmj.world.world import World
 
@@ -37,12 +39,7 @@ MAX_SIZE = 4096
 GRID_PATHS = 5  # paths drawn on the grid picture: test points spread over the grid
 SUFFIXES = (".mp4", ".gif")
 
-TRAIL_POINTS = 400  # a long path is subsampled: each segment is one user geom per frame
-TRAIL_FADE_STEPS = 300.0  # a segment this many steps old has faded most of the way
-TRAIL_RGB = np.array([0.15, 0.35, 0.95])  # blue: never mistaken for the green robot
-FLOOR_RGB = np.array([0.79, 0.79, 0.77])  # old segments fade into the floor's colour
-START_RGBA = np.array([1.0, 1.0, 1.0, 1.0], dtype=np.float32)
-TRAIL_WIDTH_M = 0.006
+START_RGB = (1.0, 1.0, 1.0)
 WALL_TOP_M = 0.06  # the camera must fit the tops of the walls, nearer to it than the floor
 _SEED_ROLE = 7_101
 
@@ -102,11 +99,14 @@ def rules_in_force(tree: TreeController, sim: BatchSimulator, starts, seed: int 
 
 
 class TopDownView:
-    """A top-down picture of the world with the robot posed anywhere (no physics)."""
+    """A top-down picture of the world with the robot posed anywhere (no physics); trail: how the
+    path is drawn, "overlay" (painted over the picture) or "geoms" (boxes in the scene; khepmj.viz.trail)."""
 
-    def __init__(self, world: World, size: tuple[int, int] = DEFAULT_SIZE):
+    def __init__(self, world: World, size: tuple[int, int] = DEFAULT_SIZE, trail: str = "overlay"):
         gl.choose()
         width, height = _check_size(size)
+        if trail not in TRAILS:
+            raise KhepmjError(f"trail {trail!r}: give one of {', '.join(TRAILS)}")
         self.world = world
         model = world.render_model
         # visual-only settings: the off-screen buffer must hold the frame
@@ -115,6 +115,7 @@ class TopDownView:
         self.renderer = mujoco.Renderer(model, height, width)
         self.data = mujoco.MjData(model)
         self.camera = _top_down_camera(world, width / height)
+        self.overlay = Overlay(self) if trail == "overlay" else None
 
     def pose(self, x_mm: float, y_mm: float, heading: float) -> None:
         q = self.world.base_qpos
@@ -130,9 +131,13 @@ class TopDownView:
             self.world.place_lamp(self.world.render_model, self.data, goal_mm)
         self.renderer.update_scene(self.data, self.camera)
         scene = self.renderer.scene
-        _add_start_mark(scene, path[0])
-        _add_trail(scene, path[:step + 1])
-        return self.renderer.render().copy()
+        # the start: a white disc under the trail
+        add_box(scene, (path[0, 0] / 1000.0, path[0, 1] / 1000.0, 0.0005), (0.012, 0.012, 0.0005), 0.0, START_RGB,
+                mujoco.mjtGeom.mjGEOM_CYLINDER)
+        if self.overlay is None:
+            add_geoms(scene, path[:step + 1])
+            return self.renderer.render().copy()
+        return self.overlay.draw(*render_with_depth(self.renderer), path[:step + 1])
 
     def close(self) -> None:
         self.renderer.close()
@@ -141,12 +146,13 @@ class TopDownView:
 def write_video(genome, world: World, path, starts=None, max_steps: int = MAX_STEPS,
                 size: tuple[int, int] = DEFAULT_SIZE, fps: float = DEFAULT_FPS,
                 every: int = DEFAULT_EVERY, seed: int = 0, simulator: BatchSimulator | None = None,
-                hold_s: float = HOLD_S, goals=None) -> int:
+                hold_s: float = HOLD_S, goals=None, progress: bool = False, trail: str = "overlay") -> int:
     """A video of one run from each start, one after another; returns the frames written.
 
     starts: (n, 3) x mm, y mm, heading rad, or a number of spread test points (default 4).
     goals: (n, 2) mm, each run's own lamp (drawn there), or None for the arena's.
     max_steps applies when no simulator is given (a simulator brings its own).
+    progress: the frames counted on stderr (khepmj.progress.stage). trail: TopDownView's.
     """
     path = _check_out(path)
     width, height = _check_size(size)
@@ -157,25 +163,26 @@ def write_video(genome, world: World, path, starts=None, max_steps: int = MAX_ST
     if starts is None or np.isscalar(starts):
         starts = spread_starts(world, DEFAULT_STARTS if starts is None else int(starts))
     sim = simulator or BatchSimulator(world, max_steps=max_steps)
-    view = TopDownView(world, (width, height))  # before the runs: a missing GL fails fast
+    view = TopDownView(world, (width, height), trail)  # before the runs: a missing GL fails fast
     outcomes = record(genome, world, starts, seed, sim, goals=goals)
     rules = rules_in_force(genome, sim, starts, seed, goals) if isinstance(genome, TreeController) else None
     goals = [None] * len(outcomes) if goals is None else np.atleast_2d(goals)
     writer = _open_writer(path, (width, height), fps)
+    hold = int(round(hold_s * fps))
     written = 0
     try:
-        for k, trajectory in enumerate(outcomes.trajectories):
-            texts = _Captions(world, sim, trajectory, k, len(outcomes), goals[k],
-                              None if rules is None else rules[k], max(24, width // 7))
-            image = None
-            for step in frame_steps(len(trajectory) - 1, every):
-                image = _caption(view.frame(trajectory, step, goals[k]), texts.at(step))
-                writer.send(image)
-                written += 1
-            held = _caption(view.frame(trajectory, len(trajectory) - 1, goals[k]), texts.final(outcomes, k))
-            for _ in range(int(round(hold_s * fps))):
-                writer.send(held)
-                written += 1
+        with stage(f"video {path.name}", frame_count(outcomes.steps, every, fps, hold_s), "frames", progress) as bar:
+            for k, trajectory in enumerate(outcomes.trajectories):
+                texts = _Captions(world, sim, trajectory, k, len(outcomes), goals[k],
+                                  None if rules is None else rules[k], max(24, width // 7))
+                for step in frame_steps(len(trajectory) - 1, every):
+                    writer.send(_caption(view.frame(trajectory, step, goals[k]), texts.at(step)))
+                    bar.update()
+                held = _caption(view.frame(trajectory, len(trajectory) - 1, goals[k]), texts.final(outcomes, k))
+                for _ in range(hold):
+                    writer.send(held)
+                bar.update(hold)
+                written += len(frame_steps(len(trajectory) - 1, every)) + hold
     finally:
         writer.close()
         view.close()
@@ -183,9 +190,10 @@ def write_video(genome, world: World, path, starts=None, max_steps: int = MAX_ST
 
 
 def write_grid_png(genome, world: World, path, trials: int = 10, seed: int = 0,
-                   simulator: BatchSimulator | None = None, lamps: int | None = None) -> dict:
+                   simulator: BatchSimulator | None = None, lamps: int | None = None, progress: bool = False) -> dict:
     """The success test drawn over the arena into a PNG; returns protocol.success_rate's dict
-    (lamps: protocol.lamp_success_rate's over that many lamp positions, the lamps drawn)."""
+    (lamps: protocol.lamp_success_rate's over that many lamp positions, the lamps drawn).
+    progress: the test's runs counted on stderr (khepmj.progress.stage)."""
     path = Path(path)
     if path.suffix.lower() != ".png":
         raise KhepmjError(f"picture file {path}: give a name ending in .png")
@@ -193,16 +201,16 @@ def write_grid_png(genome, world: World, path, trials: int = 10, seed: int = 0,
         raise KhepmjError(f"trials {trials}: give 1 or more")
     sim = simulator or BatchSimulator(world)
     if lamps is not None:
-        result = lamp_success_rate(genome, world, lamps, trials, seed, sim.evaluate, sim.goal_radius_mm)
+        result = lamp_success_rate(genome, world, lamps, trials, seed, sim.evaluate, sim.goal_radius_mm, progress)
         path.parent.mkdir(parents=True, exist_ok=True)
-        save_png(grid_figure(world, result, []), path)
+        save_png(grid_figure(world, result, [], sim.goal_radius_mm), path)
         return result
-    result = success_rate(genome, world, trials=trials, seed=seed, simulator=sim)
+    result = success_rate(genome, world, trials=trials, seed=seed, simulator=sim, progress=progress)
     picks = (np.arange(GRID_PATHS) * 100) // GRID_PATHS
     jobs = test_jobs(world, 1, seed, goal_radius_mm=sim.goal_radius_mm).take(picks)  # trial 0 from these points
     paths = sim.evaluate(_controllers(genome), jobs, trajectory=True).trajectories
     path.parent.mkdir(parents=True, exist_ok=True)
-    save_png(grid_figure(world, result, paths), path)
+    save_png(grid_figure(world, result, paths, sim.goal_radius_mm), path)
     return result
 
 
@@ -268,49 +276,6 @@ def _top_down_camera(world: World, aspect: float) -> mujoco.MjvCamera:
     camera.azimuth = 90.0  # +x to the right, +y up in the picture
     camera.distance = max(half[1] / tan_half, half[0] / (tan_half * aspect)) * 1.02 + WALL_TOP_M
     return camera
-
-
-def _add_geom(scene: mujoco.MjvScene) -> mujoco.MjvGeom | None:
-    if scene.ngeom >= scene.maxgeom:
-        return None
-    scene.ngeom += 1
-    return scene.geoms[scene.ngeom - 1]
-
-
-def _add_start_mark(scene: mujoco.MjvScene, start: np.ndarray) -> None:
-    geom = _add_geom(scene)
-    if geom is not None:
-        pos = np.array([start[0] / 1000.0, start[1] / 1000.0, 0.0005])
-        mujoco.mjv_initGeom(geom, mujoco.mjtGeom.mjGEOM_CYLINDER, np.array([0.012, 0.012, 0.0005]),
-                            pos, np.eye(3).ravel(), START_RGBA)
-
-
-def _add_trail(scene: mujoco.MjvScene, path: np.ndarray) -> None:
-    """The path as flat boxes on the floor, older segments paler.
-
-    Opaque boxes fading into the floor colour: transparent geoms or capsules cost
-    the software renderer many times more, and transparent ones cover the robot.
-    """
-    if len(path) < 2:
-        return
-    pick = np.unique(np.linspace(0, len(path) - 1, min(len(path), TRAIL_POINTS)).round().astype(int))
-    points = np.column_stack([path[pick, :2] / 1000.0, np.full(len(pick), 0.001)])
-    age = (len(path) - 1) - pick[1:]
-    fresh = 0.35 + 0.65 * np.exp(-age / TRAIL_FADE_STEPS)
-    colours = fresh[:, None] * TRAIL_RGB + (1 - fresh[:, None]) * FLOOR_RGB
-    mid = (points[:-1] + points[1:]) / 2
-    delta = points[1:] - points[:-1]
-    length = np.hypot(delta[:, 0], delta[:, 1])
-    angle = np.arctan2(delta[:, 1], delta[:, 0])
-    for centre, half_len, yaw, rgb in zip(mid, length / 2, angle, colours):
-        geom = _add_geom(scene)
-        if geom is None:
-            return
-        c, s = np.cos(yaw), np.sin(yaw)
-        # flat boxes, each a little longer than its segment so that corners join
-        size = np.array([half_len + TRAIL_WIDTH_M / 2, TRAIL_WIDTH_M / 2, 0.0005])
-        mujoco.mjv_initGeom(geom, mujoco.mjtGeom.mjGEOM_BOX, size, centre,
-                            np.array([c, -s, 0, s, c, 0, 0, 0, 1.0]), np.array([*rgb, 1.0], np.float32))
 
 
 def _caption(image: np.ndarray, lines: list[str]) -> np.ndarray:
