@@ -35,6 +35,7 @@ def main(argv=None):
     p.add_argument("--threads", type=int)
     p.add_argument("--backend", choices=["local", "ray"], default="local")
     p.add_argument("--ray-address")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar or lines on stderr")
     args = p.parse_args(argv)
 
     import numpy as np
@@ -81,15 +82,17 @@ def main(argv=None):
     genome = genome if tree else check_genomes(genome)[0]
     worlds = load_worlds(arena or [None], model or "wheeled")
     if args.lamps is not None or len(worlds) > 1:
-        return _generalisation(args, genome, worlds, max_steps, goal, noise, occl)
+        return _generalisation(args, genome, worlds, (max_steps, goal, noise, occl), tree)
     world = worlds[0]
     settings = SimulatorSettings(str(world.arena_path), max_steps, goal, noise, occl, world.robot_model)
     backend = make_backend(args.backend, settings,
                            args.threads, args.ray_address, world)
     try:
-        res = success_rate(genome, world, args.trials, args.seed, evaluate=backend.evaluate, goal_radius_mm=goal)
+        res = success_rate(genome, world, args.trials, args.seed, evaluate=backend.evaluate, goal_radius_mm=goal,
+                           progress=not args.no_progress)
         if args.png:
-            _draw(args.png, world, res)
+            _draw(args.png, world, res, goal)
+        tested = _tested(args, tree, worlds, (max_steps, goal, noise, occl), backend) if args.json else None
     finally:
         backend.close()
     print(f"success_rate {res['success_rate']:.3f} over {args.trials} trials x 100 start points "
@@ -100,17 +103,20 @@ def main(argv=None):
     for row in counts:
         print("  " + " ".join(f"{c:2d}" for c in row))
     if args.json:
-        args.json.write_text(json.dumps(res, indent=1))
+        tested = {"arena": world.arena_path.name, **tested.pop("arenas")[0], "lamps": 1,
+                  "lamp_mm": world.goal_mm.tolist(), **tested}
+        args.json.write_text(json.dumps({**res, **tested}, indent=1))
     return 0
 
 
-def _generalisation(args, genome, worlds, max_steps, goal, noise, occl) -> int:
+def _generalisation(args, genome, worlds, evaluation, tree) -> int:
     """Every arena x every lamp position x the 100 starts x trials, on one backend."""
     import numpy as np
 
     from khepmj.backends.local import SimulatorSettings, make_backend
     from khepmj.sim.protocol import lamp_success_rate
 
+    max_steps, goal, noise, occl = evaluation
     lamps = args.lamps or 1
     names = [str(w.arena_path) for w in worlds]
     settings = SimulatorSettings(names[0], max_steps, goal, noise, occl, worlds[0].robot_model,
@@ -124,12 +130,14 @@ def _generalisation(args, genome, worlds, max_steps, goal, noise, occl) -> int:
                     jobs.arena = np.full(len(jobs), a, dtype=np.int64)
                 return backend.evaluate(genomes, jobs)
 
-            res = lamp_success_rate(genome, world, lamps, args.trials, args.seed, evaluate, goal)
+            res = lamp_success_rate(genome, world, lamps, args.trials, args.seed, evaluate, goal,
+                                    progress=not args.no_progress)
             results.append({"arena": world.arena_path.name, **res})
             if args.png:
                 png = args.png if len(worlds) == 1 else args.png.with_name(
                     f"{args.png.stem}-{world.arena_path.stem}.png")
-                _draw(png, world, res)
+                _draw(png, world, res, goal)
+        tested = _tested(args, tree, worlds, evaluation, backend) if args.json else None
     finally:
         backend.close()
     overall = float(np.mean([r["success_rate"] for r in results]))
@@ -139,17 +147,37 @@ def _generalisation(args, genome, worlds, max_steps, goal, noise, occl) -> int:
         rates = " ".join(f"{100 * lamp['success_rate']:.0f}" for lamp in r["lamps"])
         print(f"  {r['arena']}: {r['success_rate']:.3f}  (per lamp, %: {rates})")
     if args.json:
+        results = [{**r, **at} for r, at in zip(results, tested.pop("arenas"))]
         args.json.write_text(json.dumps({"success_rate": overall, "trials": args.trials, "lamps": lamps,
-                                         "arenas": results}, indent=1))
+                                         "arenas": results, **tested}, indent=1))
     return 0
 
 
-def _draw(path, world, res) -> None:
+def _tested(args, tree: bool, worlds, evaluation, backend) -> dict:
+    """What the JSON's rates were measured with: the source and controller, the robot model, the noise
+    seed, the evaluation settings, the versions and loop as a study cell records them (khepmj.study.grid.
+    provenance), and per arena its file and the simulator's fingerprint there (khepmj.sim.fingerprint)."""
+    from khepmj.sim.fingerprint import fingerprint
+    from khepmj.study.grid import provenance
+
+    max_steps, goal, noise, occl = evaluation
+    loop = getattr(getattr(backend, "simulator", None), "loop", backend.name)
+    prints = [fingerprint(w, max_steps, goal, noise, occl, threads=args.threads) for w in worlds]
+    prov = provenance(prints[0], loop)
+    del prov["fingerprint"]  # one per arena
+    return {"source": str(args.source), "controller": "tree" if tree else "mlp", "model": worlds[0].robot_model,
+            "noise_seed": args.seed,
+            "evaluation": {"max_steps": int(max_steps), "goal_radius_mm": float(goal), "noise": bool(noise),
+                           "occlusion": bool(occl)},
+            **prov, "arenas": [{"arena_file": str(w.arena_path), "fingerprint": fp} for w, fp in zip(worlds, prints)]}
+
+
+def _draw(path, world, res, goal_radius_mm) -> None:
     """The test over the arena (khepmj.viz.pictures.grid_figure), without paths."""
     from khepmj.viz.pictures import grid_figure, save_png
 
     path.parent.mkdir(parents=True, exist_ok=True)
-    save_png(grid_figure(world, res, []), path)
+    save_png(grid_figure(world, res, [], goal_radius_mm), path)
 
 
 if __name__ == "__main__":

@@ -105,6 +105,47 @@ def test_evaluate_script(reference, tmp_path):
     assert "success_rate" in r.stdout
 
 
+def test_evaluate_json_says_what_was_tested(reference, tmp_path):
+    """Beside the rates, the JSON holds the source, arena, robot model, trials, lamps, noise seed, evaluation
+    settings, versions and the simulator's fingerprint, as a study cell records it (fingerprint.of_run)."""
+    import json
+
+    import mujoco
+
+    import khepmj
+    from khepmj import config
+    from khepmj.evolution.runs import RunDir
+    from khepmj.sim.fingerprint import of_run
+    from khepmj.world.world import World
+
+    evaluate = [sys.executable, str(ROOT / "scripts" / "evaluate.py"), str(reference), "--trials", "1", "--seed", "5",
+                "--no-progress", "--json"]
+    r = subprocess.run(evaluate + [str(tmp_path / "one.json")], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    res = json.loads((tmp_path / "one.json").read_text())
+    assert list(res)[:5] == ["success_rate", "per_trial", "per_point", "points", "trials"]  # today's, first
+    cfg = config.build(RunDir(reference).config(), "config.yaml")
+    world = World(cfg.arena, model=cfg.world.model)
+    assert res["fingerprint"] == of_run(world, cfg)
+    assert (res["source"], res["controller"], res["model"], res["trials"], res["noise_seed"]) == (
+        str(reference), "mlp", "wheeled", 1, 5)
+    assert (res["arena"], res["arena_file"], res["lamps"]) == ("paper.xml", str(world.arena_path), 1)
+    assert res["lamp_mm"] == world.goal_mm.tolist()
+    assert res["evaluation"] == {"max_steps": 120, "goal_radius_mm": 50.0, "noise": True, "occlusion": False}
+    assert (res["khepmj"], res["mujoco"]) == (khepmj.__version__, mujoco.__version__)
+    assert res["loop"] in ("native", "numpy")
+    assert "git_commit" in res
+    r = subprocess.run(evaluate + [str(tmp_path / "two.json"), "--arena", "paper", "--arena", "empty"],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    res = json.loads((tmp_path / "two.json").read_text())
+    assert list(res)[:4] == ["success_rate", "trials", "lamps", "arenas"]
+    assert {"source", "controller", "model", "noise_seed", "evaluation", "khepmj", "mujoco", "loop"} <= set(res)
+    assert [a["arena"] for a in res["arenas"]] == ["paper.xml", "empty.xml"]
+    assert res["arenas"][0]["fingerprint"] == of_run(world, cfg) != res["arenas"][1]["fingerprint"]
+    assert res["arenas"][1]["arena_file"] == str(World("empty").arena_path)
+
+
 def test_a_run_made_with_set_extends_with_generations(reference, tmp_path):
     """--resume DIR --generations N keeps the run's own --set values (it used to re-read the method file)."""
     out = tmp_path / "short"
