@@ -7,7 +7,7 @@ from pathlib import Path
 PACKAGE = Path(__file__).resolve().parent.parent / "khepmj"
 # lowest first; a part may import itself and any part before it. __init__ and __main__ (the face) may
 # import anything: they are above every floor.
-FLOORS = ("errors", "fitness", "resources", "progress", "world", "config", "sim", "backends", "evolution",
+FLOORS = ("errors", "files", "fitness", "resources", "progress", "world", "config", "sim", "backends", "evolution",
           "viz", "envs", "study", "rl", "explain", "cli")
 
 

@@ -1,20 +1,16 @@
 """The one loader of a controller: a run folder (its best.npz and config.yaml), a controller .npz
 (key 'genome') or a decision tree (tree.npz), each damaged or wrong file refused in one line."""
 
-import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from khepmj.errors import KhepmjError
+from khepmj.files import read_npz, read_yaml
 from khepmj.sim.controller import check_genomes
 from khepmj.sim.tree import TreeController, is_tree_file
 from khepmj.sim.tree import load as load_tree
-
-# what np.load raises on a file cut short or not an npz at all
-UNREADABLE = (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile)
 
 
 @dataclass
@@ -42,24 +38,13 @@ class Loaded:
         return world.get("model") if isinstance(world, dict) else None
 
 
-def read_config(path: Path) -> dict:
-    """A run's config.yaml as a mapping, or one line naming the file."""
-    try:
-        config = yaml.safe_load(path.read_text())
-    except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        raise KhepmjError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
-    if not isinstance(config, dict):
-        raise KhepmjError(f"{path}: must be a YAML mapping of config keys (docs/MODEL.md)")
-    return config
-
-
 def load_controller(source) -> Loaded:
     """The controller of a run folder, a controller .npz or a tree.npz."""
     path = Path(source)
     config: dict = {}
     if path.is_dir():
         if (path / "config.yaml").exists():
-            config = read_config(path / "config.yaml")
+            config = read_yaml(path / "config.yaml")
         npz_path = path / "best.npz"
         if not npz_path.exists():
             raise KhepmjError(f"run folder {source} has no best.npz yet (it has not finished a generation; "
@@ -69,33 +54,19 @@ def load_controller(source) -> Loaded:
     else:
         raise KhepmjError(f"{source}: no such run folder or controller file (give a run folder holding best.npz, "
                           "a controller .npz or a tree.npz)")
-    try:
-        npz = np.load(npz_path, allow_pickle=False)
-    except UNREADABLE as exc:
-        raise KhepmjError(f"{npz_path}: not a readable .npz file, damaged or cut short ({_first_line(exc)})") from None
-    if not isinstance(npz, np.lib.npyio.NpzFile):
-        raise KhepmjError(f"{npz_path}: an .npy array, not an .npz file with the key 'genome'")
-    with npz:
-        if is_tree_file(npz.files):
-            tree = load_tree(npz_path)
-            config = dict(config)
-            if tree.arena:
-                config["arena"] = tree.arena
-            if tree.model:
-                config["world"] = {"model": tree.model}
-            return Loaded(tree, config, path)
-        if "genome" not in npz.files:
-            raise KhepmjError(f"{npz_path} has no key 'genome' (keys: {', '.join(npz.files) or 'none'})")
-        try:
-            genome = npz["genome"]
-        except UNREADABLE as exc:
-            raise KhepmjError(f"{npz_path}: its 'genome' array is damaged or cut short ({_first_line(exc)})") from None
+    arrays = read_npz(npz_path, "a controller .npz (key 'genome') nor a tree.npz")
+    if is_tree_file(arrays):
+        tree = load_tree(npz_path)
+        config = dict(config)
+        if tree.arena:
+            config["arena"] = tree.arena
+        if tree.model:
+            config["world"] = {"model": tree.model}
+        return Loaded(tree, config, path)
+    if "genome" not in arrays:
+        raise KhepmjError(f"{npz_path} has no key 'genome' (keys: {', '.join(arrays) or 'none'})")
+    genome = arrays["genome"]
     return Loaded(check_genomes(genome)[0], config, path)
-
-
-def _first_line(exc) -> str:
-    text = str(exc).strip()
-    return text.splitlines()[0] if text else type(exc).__name__
 
 
 def test_config(loaded: Loaded, arenas=None, model: str | None = None):

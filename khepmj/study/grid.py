@@ -231,7 +231,8 @@ def run_cell(root: Path, cfg: config.Config, d: Definition, world: World, backen
     progress.start(name, state.generation, cfg.generations)
     state = run_generations(cfg, world, state, backend.evaluate, rundir, progress.generation)
     t1 = time.perf_counter()
-    res = success_rate(rundir.best_genome(), world, d.test_trials, d.test_seed, evaluate=backend.evaluate)
+    res = success_rate(rundir.best_genome(), world, d.test_trials, d.test_seed, evaluate=backend.evaluate,
+                       progress=progress.enabled)
     res = {"success_rate": res["success_rate"], "trials": res["trials"], "test_seed": d.test_seed,
            "generations": state.generation, "test_wall_seconds": round(time.perf_counter() - t1, 3),
            "per_trial": res["per_trial"], "per_point": res["per_point"], "points": res["points"]}
@@ -243,7 +244,7 @@ def run_cell(root: Path, cfg: config.Config, d: Definition, world: World, backen
 def check_cell(rundir: RunDir, cfg: config.Config, fp: str) -> None:
     """A cell resumes only with the study's config and the simulator that started it."""
     # through the config's own defaults: a cell started before a key existed resumes at its default
-    stored = config.flatten(config.build(rundir.config() or {}, str(rundir.path / "config.yaml")).to_dict())
+    stored = config.flatten(config.build(rundir.config(whole=True), str(rundir.path / "config.yaml")).to_dict())
     want = config.flatten(cfg.to_dict())
     for key in want:
         if not key.startswith("run.") and stored.get(key) != want[key]:
