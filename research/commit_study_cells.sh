@@ -17,7 +17,25 @@ if [ "${1:-}" = "--from" ]; then
     s=studies/$(basename "$src")
     [ -f "$src/study.yaml" ] || continue
     mkdir -p "$s"
-    for f in study.yaml .gitignore; do [ ! -f "$src/$f" ] || cp "$src/$f" "$s/$f"; done
+    [ ! -f "$src/.gitignore" ] || cp "$src/.gitignore" "$s/.gitignore"
+    # study.yaml: the union of both sides' methods and seeds (two worktrees may grow one study, each
+    # by its own methods); every other key must agree
+    python - "$src/study.yaml" "$s/study.yaml" <<'PY'
+import sys
+from pathlib import Path
+from khepmj.study.folder import load_definition, write_definition
+src, dst = Path(sys.argv[1]).parent, Path(sys.argv[2]).parent
+theirs = load_definition(src)
+if (dst / "study.yaml").is_file():
+    ours = load_definition(dst)
+    a, b = ours.to_dict(), theirs.to_dict()
+    differ = [k for k in a if k not in ("methods", "seeds") and a[k] != b.get(k)]
+    if differ:
+        sys.exit(f"{dst}: study.yaml differs from {src}'s at {differ[0]}: not merged")
+    theirs.methods = sorted(set(ours.methods) | set(theirs.methods))
+    theirs.seeds = sorted(set(ours.seeds) | set(theirs.seeds))
+write_definition(dst, theirs)
+PY
     for cell in "$src"/m*-s*/; do
       [ -f "$cell/success.json" ] || continue
       mkdir -p "$s/$(basename "$cell")"

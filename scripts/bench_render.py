@@ -1,7 +1,8 @@
 """Milliseconds per video frame, the trail drawn both ways (khepmj.viz.trail): "geoms" (boxes in the
 MuJoCo scene, the old way) and "overlay" (painted over the rendered picture, the default).
 
-  python scripts/bench_render.py [--frames 50] [--sizes 480x480 320x240] [--json docs/data/performance/bench-render.json]
+  python scripts/bench_render.py [--frames 50] [--sizes 480x480 320x240] \
+      [--json docs/data/performance/bench-render.json]
 
 Per size, the median over --frames frames with a TRAIL_POINTS-point trail (a 2000-step path, the
 most expensive), each frame drawn both ways one after the other (in turn first) so that a busy

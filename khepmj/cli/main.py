@@ -1,10 +1,15 @@
 """`khepmj COMMAND ...` (and `python -m khepmj`): one console command over the subcommands' modules."""
 
 import importlib
+import os
 import sys
 
 from khepmj.cli.common import run
 from khepmj.errors import KhepmjError
+
+# the same packages as khepmj.viz.gl.DEBIAN_PACKAGES, which cannot be imported before MuJoCo loads
+GL_HINT = ("on Debian/Ubuntu apt-get install libegl1 libgl1 libopengl0 libgl1-mesa-dri for egl; "
+           "libosmesa6 for osmesa")
 
 # command -> (module under khepmj.cli, what it does); each module has main(argv) -> int
 COMMANDS = {
@@ -42,8 +47,25 @@ def main(argv: list[str] | None = None) -> int:
     name, rest = argv[0], argv[1:]
     if name not in COMMANDS:
         raise KhepmjError(f"unknown command {name!r} (accepted: {', '.join(COMMANDS)})")
+    check_mujoco_loads()
     module = importlib.import_module(f"khepmj.cli.{COMMANDS[name][0]}")
     return module.main(rest)
+
+
+def check_mujoco_loads() -> None:
+    """MuJoCo and dm_control load the OpenGL back end MUJOCO_GL names when imported: a bad name or a missing
+    library fails there, before any command could say so; say it in one line."""
+    import warnings
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # GLFW's "no DISPLAY": off-screen rendering needs none
+            import mujoco  # noqa: F401
+            from dm_control import mjcf  # noqa: F401
+    except (ImportError, AttributeError, RuntimeError, OSError) as exc:
+        detail = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise KhepmjError(f"MUJOCO_GL={os.environ.get('MUJOCO_GL', '')}: mujoco cannot load this OpenGL back end "
+                          f"({detail}); {GL_HINT}, or unset MUJOCO_GL to let khepmj choose") from None
 
 
 def console() -> None:

@@ -12,28 +12,8 @@ are in radians (0 = +x, counter-clockwise).
 """
 
 import argparse
-import os
-import sys
-import warnings
 
 import numpy as np
-
-os.environ.setdefault("PYGLFW_PREVIEW", "1")
-# the same packages as khepmj.viz.gl.DEBIAN_PACKAGES, which cannot be imported before this check
-GL_HINT = ("on Debian/Ubuntu apt-get install libegl1 libgl1 libopengl0 libgl1-mesa-dri for egl; "
-           "libosmesa6 for osmesa")
-
-try:
-    # mujoco and dm_control load the back end MUJOCO_GL names on import: a missing library fails here
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # GLFW's "no DISPLAY": off-screen rendering needs none
-        import mujoco  # noqa: F401
-        from dm_control import mjcf  # noqa: F401
-except Exception as exc:  # they raise ImportError, AttributeError or RuntimeError
-    detail = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-    print(f"error: MUJOCO_GL={os.environ.get('MUJOCO_GL', '')}: mujoco cannot load this OpenGL back end "
-          f"({detail}); {GL_HINT}, or unset MUJOCO_GL to let render.py choose", file=sys.stderr)
-    sys.exit(2)
 
 from khepmj.cli.common import parser as cli_parser
 from khepmj.errors import KhepmjError

@@ -25,6 +25,7 @@ import numpy as np
 from gymnasium import spaces
 
 from khepmj.envs.dm import KheperaEnv, observation_specs
+from khepmj.envs.registration import register
 from khepmj.errors import KhepmjError
 from khepmj.fitness import MAX_STEPS
 from khepmj.sim import controller
@@ -32,15 +33,7 @@ from khepmj.sim.simulator import GOAL_RADIUS_MM
 from khepmj.world import motion, sensors
 from khepmj.world.world import N_SENSORS, World
 
-ENV_ID = "khepmj/Khepera-v0"
 N_READINGS = 2 * N_SENSORS
-
-
-def register() -> None:
-    """Register ENV_ID (and its vector entry point) once; the packaging entry point's target too."""
-    if ENV_ID not in gym.registry:
-        gym.register(ENV_ID, entry_point="khepmj.envs.gym:KheperaGymEnv",
-                     vector_entry_point="khepmj.envs.vector:KheperaVectorEnv")
 
 
 def observation_space(world: World, noise: bool, pose: bool) -> spaces.Box:
