@@ -20,6 +20,11 @@ evaluation:
   occlusion: false           # that simulator's light passes through obstacles
 
 robots:
+  # not in the paper: what breeds the robots. ga: the paper's GA (the keys down to elitism); cma: CMA-ES
+  # through pycma's ask/tell (robots.cma), told the negated fitness since it minimises (docs/MODEL.md
+  # "The robots' optimiser"). Either works with any method's patterns; one's keys
+  # given to the other are refused (it would ignore them).
+  optimizer: ga
   population: 100
   selection_rate: 0.2        # truncation selection
   crossover_rate: 0.8        # two-point crossover
@@ -27,6 +32,19 @@ robots:
   mutation_sigma: 1.0        # not in the paper: a mutated weight gets N(0, 1) added (the init scale)
   init_sigma: 1.0            # not in the paper: weights start N(0, 1), so sigmoids start unsaturated
   elitism: true              # not in the paper: the selected 20 % survive unchanged, so the best is never lost
+  cma:                       # robots.optimizer: cma only
+    sigma0: 1.0              # the initial step size: with the mean at 0, generation 0 is N(0, 1) per weight,
+                             # the GA's init_sigma, so both optimisers start from one distribution
+    population: null         # null: robots.population (100), so a method costs the same evaluations a
+                             # generation as with the GA; pycma's own default for 323 weights would be 21
+    covariance: full         # full: pycma's default, what a user gets today, and at 323 weights its update is
+                             # cheap beside the simulation; diagonal: sep-CMA-ES, whose variances learn faster
+    # What inter-generation fitness (coevolution.inter_generation) means for CMA-ES: its samples live one
+    # generation, so none would have a record; with it on, the best `survivors` robots of a generation by
+    # that fitness re-enter the next unchanged (pycma's inject) and keep their record, as the GA's elites
+    # do, and CMA-ES ranks every robot by that fitness. Off: every robot is a fresh sample, none kept.
+    # 3: the modified co-evolution's top_k, the robots that judge the patterns. 0 with it on is refused.
+    survivors: 3
 
 patterns:
   population: 20

@@ -41,7 +41,21 @@ class Evaluation:
 
 
 @dataclass
+class Cma:
+    # CMA-ES's robots (robots.optimizer: cma; docs/MODEL.md "The robots' optimiser"): its mean starts at 0 and
+    # its step size at 1, the GA's init_sigma, so both start from one distribution of weights
+    sigma0: float = field(default=1.0, metadata=_rng(0, lo_open=True))
+    population: int | None = field(default=None, metadata=_rng(3))  # None: robots.population
+    covariance: str = field(default="full", metadata={"choices": ("full", "diagonal")})
+    # with coevolution.inter_generation: the best this many of a generation re-enter the next unchanged
+    # (pycma's inject) and keep their record, so that a robot outlives a generation as the GA's elites do
+    survivors: int = field(default=3, metadata=_rng(0))
+
+
+@dataclass
 class Robots:
+    # ga: the paper's (the keys below); cma: CMA-ES through pycma's ask/tell (robots.cma)
+    optimizer: str = field(default="ga", metadata={"choices": ("ga", "cma")})
     population: int = field(default=100, metadata=_rng(2))
     selection_rate: float = field(default=0.2, metadata=_rng(0, 1, lo_open=True))
     crossover_rate: float = field(default=0.8, metadata=_rng(0, 1))
@@ -52,6 +66,11 @@ class Robots:
     init_sigma: float = field(default=1.0, metadata=_rng(0, lo_open=True))
     # whether the selected parents survive unchanged (silent too)
     elitism: bool = True
+    cma: Cma = field(default_factory=Cma)
+
+    def size(self) -> int:
+        """Robots in a generation: CMA-ES's own population when it has one, else `population`."""
+        return self.cma.population if self.optimizer == "cma" and self.cma.population else self.population
 
 
 @dataclass
@@ -229,7 +248,8 @@ def check_combinations(cfg: Config, source: str) -> None:
     """Refuse settings that would quietly turn one method into another, or fail at a run's end."""
     if cfg.run.video_size % 2:
         raise KhepmjError(f"{source}: 'run.video_size' = {cfg.run.video_size} must be even (an H.264 MP4's frames are)")
-    if cfg.coevolution.inter_generation and not cfg.robots.elitism:
+    check_optimizer(cfg, source)
+    if cfg.coevolution.inter_generation and cfg.robots.optimizer == "ga" and not cfg.robots.elitism:
         raise KhepmjError(f"{source}: 'coevolution.inter_generation: true' needs 'robots.elitism: true' (without "
                           "it no robot outlives a generation and the record is the current generation's alone)")
     co = cfg.coevolution
@@ -242,6 +262,37 @@ def check_combinations(cfg: Config, source: str) -> None:
     if co.archive_size > 0 and co.archive_sample > co.archive_size:
         raise KhepmjError(f"{source}: 'coevolution.archive_sample' = {co.archive_sample} is larger than "
                           f"'coevolution.archive_size' = {co.archive_size} (accepted: 1 to {co.archive_size})")
+
+
+GA_KEYS = ("selection_rate", "crossover_rate", "mutation_rate", "mutation_sigma", "init_sigma", "elitism")
+
+
+def check_optimizer(cfg: Config, source: str) -> None:
+    """Refuse one optimiser's keys given to the other (they would be ignored), and CMA-ES settings that
+    leave no robot to sample or no robot to keep a record."""
+    r, ga, cma = cfg.robots, Robots(), Cma()
+    if r.optimizer == "ga":
+        given = [k for k in dataclasses.asdict(cma) if getattr(r.cma, k) != getattr(cma, k)]
+        if given:
+            raise KhepmjError(f"{source}: 'robots.cma.{given[0]}' = {getattr(r.cma, given[0])!r} is for CMA-ES, and "
+                              "'robots.optimizer' is ga (the GA ignores it); set 'robots.optimizer: cma' or drop it")
+        return
+    given = [k for k in GA_KEYS if getattr(r, k) != getattr(ga, k)]
+    if given:
+        raise KhepmjError(f"{source}: 'robots.{given[0]}' = {getattr(r, given[0])!r} is for the GA, and "
+                          "'robots.optimizer' is cma (CMA-ES ignores it; its keys are robots.cma.*); drop it")
+    n = r.size()
+    if n < 3:
+        raise KhepmjError(f"{source}: CMA-ES needs at least 3 robots a generation (pycma fills 2 with its own "
+                          f"mean-shift samples), got {n}")
+    if cfg.coevolution.inter_generation and r.cma.survivors == 0:
+        raise KhepmjError(f"{source}: 'coevolution.inter_generation: true' with CMA-ES needs 'robots.cma.survivors' "
+                          ">= 1 (without survivors no robot outlives a generation and the record is the current "
+                          "generation's alone); set it, or 'coevolution.inter_generation: false'")
+    if cfg.coevolution.inter_generation and r.cma.survivors > n - 3:
+        raise KhepmjError(f"{source}: 'robots.cma.survivors' = {r.cma.survivors} leaves CMA-ES no robot to sample "
+                          f"in a generation of {n} (pycma fills 2 with its own mean-shift samples): at most {n - 3}, "
+                          "or more robots")
 
 
 def _build(cls, data, source, prefix):

@@ -118,7 +118,8 @@ def main(argv=None):
     progress = Progress(cfg.generations, state.generation, enabled=not args.no_progress)
     if args.preset in config.PRESET_NOTES:
         print(config.PRESET_NOTES[args.preset].format(method=cfg.method), file=sys.stderr)
-    print(f"method {cfg.method} ({cfg.coevolution.scheme}), {cfg.robots.population} robots, "
+    robots = "robots" if cfg.robots.optimizer == "ga" else "CMA-ES robots"
+    print(f"method {cfg.method} ({cfg.coevolution.scheme}), {cfg.robots.size()} {robots}, "
           f"{cfg.patterns.population} patterns, {cfg.generations} generations -> {rundir.path}",
           file=sys.stderr)
     t0 = time.perf_counter()

@@ -1,4 +1,4 @@
-"""The paper's eight methods, and methods 9-10 beyond it, as one loop with switches (configs/methodN.yaml).
+"""The paper's eight methods, and methods 9-12 beyond it, as one loop with switches (configs/methodN.yaml).
 
 One generation of co-evolution (section 4.2), as the paper orders it:
   1. the patterns are evaluated by the robots (all of them, or the top k);
@@ -23,6 +23,10 @@ log's `unstable` column and left out of every sum and mean.
 Methods 9 and 10 (docs/MODEL.md, khepmj/hall_of_fame.py) select patterns by competitive
 shared fitness instead (ties broken by the score above) and keep a hall of fame: every robot
 is also evaluated once on a sample of past patterns that defeated the best robot.
+
+Step 4 is the robots' optimiser's (khepmj.evolution.robot_optimizer): the paper's GA, or CMA-ES for
+methods 11 and 12 (robots.optimizer); this loop gives it the selection scores and takes the next
+generation, whichever it is.
 """
 
 import dataclasses
@@ -33,10 +37,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from khepmj.config import Config
-from khepmj.evolution import ga, hall_of_fame
+from khepmj.evolution import ga, hall_of_fame, robot_optimizer
 from khepmj.evolution.patterns import PatternSpace, pairwise_mm
 from khepmj.fitness import fitness
-from khepmj.sim.controller import GENOME_LENGTH
 from khepmj.sim.simulator import Jobs
 from khepmj.world.noise import derive_seed
 from khepmj.world.world import World
@@ -81,15 +84,21 @@ class State:
     archive: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))   # (a, 3) x mm, y mm, heading rad
     archive_born: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))  # (a,) generation it entered
     archive_defeated: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (a,) share it defeated when last faced
+    # the robots' optimiser's own arrays (khepmj.evolution.robot_optimizer), saved under their names; {} for the GA
+    optimizer: dict = field(default_factory=dict)
 
     def arrays(self) -> dict:
-        return {k: np.asarray(v) for k, v in self.__dict__.items()}
+        own = {k: np.asarray(v) for k, v in self.__dict__.items() if k != "optimizer"}
+        return own | {k: np.asarray(v) for k, v in self.optimizer.items()}
 
     @classmethod
     def from_arrays(cls, a) -> "State":
         archive = {k: a[k] for k in ("archive", "archive_born", "archive_defeated") if k in a}
+        fields = {f.name for f in dataclasses.fields(cls)}
+        optimizer = {k: v for k, v in a.items() if k not in fields}  # every other array is the optimiser's
         return cls(int(a["generation"]), a["robots"], a["robot_score"], a["history"], a["patterns"],
-                   a["pattern_score"], a["best"], float(a["best_fitness"]), a["champions"], **archive)
+                   a["pattern_score"], a["best"], float(a["best_fitness"]), a["champions"], **archive,
+                   optimizer=optimizer)
 
 
 @dataclass
@@ -104,13 +113,13 @@ class Generation:
 def initial_state(cfg: Config, world) -> State:
     """Generation 0; world: the run's World, or its list of worlds (one per arena)."""
     rng = np.random.default_rng(np.random.SeedSequence([cfg.seed, 0xC0E]))
-    n, m = cfg.robots.population, cfg.patterns.population
-    robots = rng.normal(0.0, cfg.robots.init_sigma, (n, GENOME_LENGTH))
+    bred = robot_optimizer.for_config(cfg).first(rng)
+    robots, (n, genes), m = bred.robots, bred.robots.shape, cfg.patterns.population
     space = PatternSpace.of(cfg, world)
     patterns = space.random(rng, m)
     return State(0, robots, np.full(n, -np.inf), np.full((n, cfg.coevolution.inter_generation_window), np.nan),
-                 patterns, np.full(m, -np.inf), robots[0].copy(), -np.inf, np.zeros((0, GENOME_LENGTH)),
-                 archive=np.zeros((0, space.width)))
+                 patterns, np.full(m, -np.inf), robots[0].copy(), -np.inf, np.zeros((0, genes)),
+                 archive=np.zeros((0, space.width)), optimizer=bred.saved)
 
 
 def random_patterns(world: World, rng: np.random.Generator, m: int) -> np.ndarray:
@@ -192,9 +201,8 @@ class Evolution:
         self.worlds = self.space.worlds if world is not None else []
         self.world = self.worlds[0] if world is not None else None
         self.evaluate = evaluate
-        r, p = cfg.robots, cfg.patterns
-        self.robot_ops = ga.Operators(r.selection_rate, r.crossover_rate, r.mutation_rate,
-                                      r.mutation_sigma, r.elitism)
+        p = cfg.patterns
+        self.robot_optimizer = robot_optimizer.for_config(cfg)
         sigma = (self.space.sigma(p.mutation_sigma_mm, p.mutation_sigma_heading) if self.space is not None
                  else np.array([p.mutation_sigma_mm, p.mutation_sigma_mm, p.mutation_sigma_heading]))
         self.pattern_ops = ga.Operators(p.selection_rate, p.crossover_rate, p.mutation_rate, sigma, p.elitism)
@@ -320,7 +328,8 @@ class Evolution:
         score = _selectable(score)
         best = int(ga.truncation(score, 1 / len(score))[0])
         champions = state.robots[_top(score, min(co.top_k, len(score)))]
-        robots, origin = ga.next_generation(state.robots, score, self.robot_ops, rng)
+        bred = self.robot_optimizer.next(state.robots, score, state.optimizer, rng)
+        robots, origin = bred.robots, bred.origin
         survivor = origin >= 0
         new_history = np.where(survivor[:, None], history[np.maximum(origin, 0)], np.nan)
         new_score = np.where(survivor, score[np.maximum(origin, 0)], -np.inf)
@@ -339,5 +348,5 @@ class Evolution:
         }
         new = dataclasses.replace(state, generation=state.generation + 1, robots=robots, robot_score=new_score,
                                   history=new_history, patterns=next_patterns, best=state.robots[best].copy(),
-                                  best_fitness=float(score[best]), champions=champions)
+                                  best_fitness=float(score[best]), champions=champions, optimizer=bred.saved)
         return new, Generation(row, evaluated, difficulty_sum)
