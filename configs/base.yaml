@@ -1,6 +1,6 @@
 # The paper's values (section 5) and our choices where it is silent.
-# Methods 1-8 are this file plus a few switches (configs/methodN.yaml); so are 9-10, beyond the paper
-# (docs/MODEL.md "Methods 9 and 10").
+# Methods 1-8 are this file plus a few switches (configs/methodN.yaml); so are 9-12, beyond the paper
+# (docs/MODEL.md "Methods 9 and 10" and "The robots' optimiser").
 seed: 0
 generations: 100
 arena: paper                 # arena/paper.xml; any arena file path works (arena/README.md)
@@ -22,7 +22,7 @@ evaluation:
 robots:
   # not in the paper: what breeds the robots. ga: the paper's GA (the keys down to elitism); cma: CMA-ES
   # through pycma's ask/tell (robots.cma), told the negated fitness since it minimises (docs/MODEL.md
-  # "The robots' optimiser"). Either works with any method's patterns; one's keys
+  # "The robots' optimiser"; methods 11 and 12). Either works with any method's patterns; one's keys
   # given to the other are refused (it would ignore them).
   optimizer: ga
   population: 100

@@ -17,7 +17,7 @@ from khepmj.errors import KhepmjError
 from khepmj.resources import CONFIG_DIR
 from khepmj.world import motion
 
-METHODS = tuple(range(1, 11))  # the paper's eight, and 9-10 beyond it (docs/MODEL.md)
+METHODS = tuple(range(1, 13))  # the paper's eight, and 9-12 beyond it (docs/MODEL.md)
 
 
 def _rng(lo=None, hi=None, lo_open=False):
@@ -212,8 +212,8 @@ def merge(base: dict, over: dict) -> dict:
 
 def method_file(method: int) -> Path:
     if method not in METHODS:
-        raise KhepmjError(f"unknown method {method} (accepted: 1 to 10: the paper's section 5, and 9-10 "
-                          "beyond it, docs/MODEL.md)")
+        raise KhepmjError(f"unknown method {method} (accepted: 1 to {max(METHODS)}: the paper's section 5, and "
+                          f"9-{max(METHODS)} beyond it, docs/MODEL.md)")
     return CONFIG_DIR / f"method{method}.yaml"
 
 

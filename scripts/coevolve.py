@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Run one of the paper's eight methods (or 9-10 beyond it): python scripts/coevolve.py --method 5"""
+"""Run one of the paper's eight methods (or 9-12 beyond it): python scripts/coevolve.py --method 5"""
 
 import argparse
 import json
@@ -16,8 +16,9 @@ GRID_LAMPS = 5  # lamp positions of an any-goal run's grid.png (scripts/evaluate
 
 def parse(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--method", type=int, help="1-8, as in the paper's section 5, or 9-10 beyond it "
-                   "(competitive sharing + hall of fame, docs/MODEL.md; default 5)")
+    p.add_argument("--method", type=int, help="1-8, as in the paper's section 5, or 9-12 beyond it "
+                   "(9-10: competitive sharing + hall of fame; 11-12: methods 8 and 2 with CMA-ES robots; "
+                   "docs/MODEL.md; default 5)")
     p.add_argument("--config", type=Path, help="a config file instead of configs/methodN.yaml")
     p.add_argument("--arena", action="append", help="arena file (default: the config's, arena/paper.xml); "
                    "repeat it to evolve on several layouts (each pattern then picks one)")

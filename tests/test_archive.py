@@ -50,7 +50,8 @@ def test_evaluations_grow_with_the_archive_to_its_sample(empty_world, method, ba
 
 def test_paper_sizes_count():
     counts = {m: evaluations_per_generation(config.load(m)[0]) for m in config.METHODS}
-    assert counts == {1: 100, 2: 100, 3: 6000, 4: 6000, 5: 6000, 6: 660, 7: 660, 8: 660, 9: 960, 10: 6000}
+    assert counts == {1: 100, 2: 100, 3: 6000, 4: 6000, 5: 6000, 6: 660, 7: 660, 8: 660, 9: 960, 10: 6000,
+                      11: 660, 12: 100}  # 11 and 12: methods 8 and 2 with CMA-ES robots, at their costs
     assert counts[10] <= counts[5], "the issue: method 10 no dearer than method 5"
 
 
@@ -264,14 +265,15 @@ def test_an_archive_for_the_ga_is_refused():
 def test_bad_values_give_one_line_and_exit_2():
     for args, expected in ((["--method", "9", "--set", "coevolution.archive_leaves=newest"], "archive_leaves"),
                            (["--method", "10", "--set", "coevolution.archive_sample=21"], "archive_sample"),
-                           (["--method", "11"], "unknown method 11 (accepted: 1 to 10")):
+                           (["--method", "13"], "unknown method 13 (accepted: 1 to 12")):
         r = _run(args)
         lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
         assert r.returncode == 2 and len(lines) == 1, r.stderr
         assert lines[0].startswith("error: ") and expected in lines[0], r.stderr
 
 
-def test_studies_accept_methods_9_and_10():
+def test_studies_accept_methods_9_to_12():
     assert parse_methods("8-10") == [8, 9, 10]
-    with pytest.raises(KhepmjError, match="no such value 11"):
-        parse_methods("1-11")
+    assert parse_methods("8-12") == [8, 9, 10, 11, 12]
+    with pytest.raises(KhepmjError, match="no such value 13"):
+        parse_methods("1-13")

@@ -134,12 +134,13 @@ def _log_rows(path: Path) -> list[dict]:
 
 
 @pytest.mark.skipif(not COEVOLVE.exists(), reason="scripts/coevolve.py not written yet")
-def test_coevolve_same_log_on_ray(tmp_path):
+@pytest.mark.parametrize("method", [6, 11])  # 11: method 8's patterns with CMA-ES robots
+def test_coevolve_same_log_on_ray(tmp_path, method):
     logs = {}
     env = {k: v for k, v in os.environ.items() if k != "RAY_ADDRESS"}
     for name in ("local", "ray"):
         out = tmp_path / name
-        cmd = [sys.executable, str(COEVOLVE), "--method", "6", "--preset", "quick", "--generations", "2",
+        cmd = [sys.executable, str(COEVOLVE), "--method", str(method), "--preset", "quick", "--generations", "2",
                "--seed", "3", "--out", str(out), "--backend", name, *TINY]
         proc = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=240)
         assert proc.returncode == 0, proc.stderr[-2000:]

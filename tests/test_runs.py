@@ -17,6 +17,8 @@ ROOT = Path(__file__).resolve().parent.parent
 COEVOLVE = [sys.executable, str(ROOT / "scripts" / "coevolve.py")]
 TINY = ["--method", "6", "--seed", "3", "--no-progress", "--set", "robots.population=12",
         "--set", "patterns.population=6", "--set", "evaluation.max_steps=120", "--set", "run.grid_png=false"]
+# the same with CMA-ES robots (method 11, method 8's patterns): its state is rebuilt on resume by replaying ask/tell
+TINY_CMA = ["--method", "11"] + TINY[2:]
 
 
 def _log(path):
@@ -37,6 +39,18 @@ def reference(tmp_path_factory):
     return out
 
 
+@pytest.fixture(scope="module")
+def cma_reference(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ref-cma") / "run"
+    r = _run(TINY_CMA + ["--generations", "5", "--threads", "2", "--out", str(out)])
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+# the GA's run and CMA-ES's: a test of either takes its run and the arguments that made it
+OPTIMIZERS = pytest.mark.parametrize("ref,args", [("reference", TINY), ("cma_reference", TINY_CMA)], ids=["ga", "cma"])
+
+
 def test_run_folder_contents(reference):
     for name in ("config.yaml", "log.csv", "patterns.csv", "best.npz", "checkpoint.npz",
                  "evolution.png", "patterns.png"):
@@ -50,15 +64,21 @@ def test_run_folder_contents(reference):
         assert a["genome"].shape == (323,)
 
 
-def test_same_seed_same_log_with_one_thread(reference, tmp_path):
-    r = _run(TINY + ["--generations", "5", "--threads", "1", "--out", str(tmp_path / "one")])
+@OPTIMIZERS
+def test_same_seed_same_log_with_one_thread(ref, args, request, tmp_path):
+    """One simulator thread and one BLAS thread (OpenBLAS takes every core unless told): the log of two of each."""
+    reference = request.getfixturevalue(ref)
+    r = _run(args + ["--generations", "5", "--threads", "1", "--out", str(tmp_path / "one")],
+             env=os.environ | {"OPENBLAS_NUM_THREADS": "1"})
     assert r.returncode == 0, r.stderr
     assert _log(tmp_path / "one") == _log(reference)
 
 
-def test_killed_and_resumed_run_matches(reference, tmp_path):
+@OPTIMIZERS
+def test_killed_and_resumed_run_matches(ref, args, request, tmp_path):
+    reference = request.getfixturevalue(ref)
     out = tmp_path / "killed"
-    proc = subprocess.Popen(COEVOLVE + TINY + ["--generations", "5", "--out", str(out)], cwd=ROOT,
+    proc = subprocess.Popen(COEVOLVE + args + ["--generations", "5", "--out", str(out)], cwd=ROOT,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
     while time.time() < deadline and not (out / "checkpoint.npz").exists():
@@ -72,7 +92,7 @@ def test_killed_and_resumed_run_matches(reference, tmp_path):
 
 
 def test_bad_inputs(reference, tmp_path):
-    assert "unknown method 11" in one_line_error(_run(["--method", "11"]))
+    assert "unknown method 13" in one_line_error(_run(["--method", "13"]))
     assert "did you mean 'robots.population'" in one_line_error(_run(["--set", "robots.populaton=5"]))
     assert "out of range" in one_line_error(_run(["--set", "robots.population=0"]))
     assert "out of range" in one_line_error(_run(["--set", "robots.crossover_rate=1.5"]))
@@ -105,10 +125,12 @@ def test_evaluate_script(reference, tmp_path):
     assert "success_rate" in r.stdout
 
 
-def test_a_run_made_with_set_extends_with_generations(reference, tmp_path):
+@OPTIMIZERS
+def test_a_run_made_with_set_extends_with_generations(ref, args, request, tmp_path):
     """--resume DIR --generations N keeps the run's own --set values (it used to re-read the method file)."""
+    reference = request.getfixturevalue(ref)
     out = tmp_path / "short"
-    assert _run(TINY + ["--generations", "3", "--out", str(out)]).returncode == 0
+    assert _run(args + ["--generations", "3", "--out", str(out)]).returncode == 0
     r = _run(["--resume", str(out), "--generations", "5", "--no-progress"])
     assert r.returncode == 0, r.stderr
     assert _log(out) == _log(reference)

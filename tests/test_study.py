@@ -163,7 +163,7 @@ def test_mixed_fingerprints_refused(study, tmp_path):
 
 
 def test_bad_inputs(study, tmp_path):
-    assert "--methods 1-11" in one_line_error(_run(["--methods", "1-11", "--out", str(tmp_path / "a")]))
+    assert "--methods 1-13" in one_line_error(_run(["--methods", "1-13", "--out", str(tmp_path / "a")]))
     assert "--seeds 0-x" in one_line_error(_run(["--seeds", "0-x", "--out", str(tmp_path / "b")]))
     assert "per cell" in one_line_error(_run(TINY + ["--set", "seed=3", "--out", str(tmp_path / "c")]))
     before = _files(study)

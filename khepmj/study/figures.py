@@ -44,7 +44,7 @@ def success_figure(path: Path, cells: list, methods: list, paper: dict) -> str:
     ax.plot([], [], "o", color="C0", label="a run")
     ax.errorbar([], [], yerr=[], fmt="o", color="black", label="mean, 95 % CI")
     ax.plot([], [], "x", color="C3", mew=2, label="paper's mean (Tables 1-2)")
-    last = max([8] + [r["method"] for r in methods])  # the paper's eight, and 9-10 when present
+    last = max([8] + [r["method"] for r in methods])  # the paper's eight, and 9-12 when present
     ax.set_xticks(range(1, last + 1))
     ax.set_xlim(0.5, last + 0.8)
     ax.set_ylim(-3, 103)

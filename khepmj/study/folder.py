@@ -72,8 +72,8 @@ def parse_numbers(value, flag: str, accepted: str, lo: int, hi: int | None = Non
 
 
 def parse_methods(value) -> list:
-    return parse_numbers(value, "--methods", "methods 1 to 10 (the paper's 1-8, and 9-10 beyond it), "
-                         "e.g. 1-8, 2,5,8 or 8-10", 1, max(config.METHODS))
+    return parse_numbers(value, "--methods", f"methods 1 to {max(config.METHODS)} (the paper's 1-8, and "
+                         f"9-{max(config.METHODS)} beyond it), e.g. 1-8, 2,5,8 or 8-12", 1, max(config.METHODS))
 
 
 def parse_seeds(value) -> list:
@@ -131,7 +131,7 @@ def write_definition(root: Path, d: Definition) -> None:
 def evaluations_per_generation(cfg: config.Config) -> int:
     """Jobs one generation evaluates (the paper: 100 for the GA, 6,000 standard, 660 modified), with
     the hall of fame's share once the archive holds `archive_sample` patterns (methods 9: 960, 10: 6,000)."""
-    n, m, co = cfg.robots.population, cfg.patterns.population, cfg.coevolution
+    n, m, co = cfg.robots.size(), cfg.patterns.population, cfg.coevolution
     if co.scheme in ("ga_fixed", "ga_random"):
         return n
     archive = n * co.archive_sample if co.archive_size > 0 else 0

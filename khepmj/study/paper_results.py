@@ -6,4 +6,6 @@ NAMES = {1: "GA, fixed start", 2: "GA, random start", 3: "standard co-evolution"
          5: "4 + inter-generation fitness", 6: "modified co-evolution", 7: "6 + sharing",
          8: "7 + inter-generation fitness",
          # beyond the paper (docs/MODEL.md "Methods 9 and 10"); PAPER has no numbers for them
-         9: "8, competitive sharing + hall of fame", 10: "5, competitive sharing + hall of fame"}
+         9: "8, competitive sharing + hall of fame", 10: "5, competitive sharing + hall of fame",
+         # beyond the paper (docs/MODEL.md "The robots' optimiser"): the robots bred by CMA-ES
+         11: "8 with CMA-ES robots", 12: "2 with CMA-ES robots"}

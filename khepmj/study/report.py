@@ -46,6 +46,11 @@ BEYOND = (
      9, 8, ">"),
     ("method 10 (the standard co-evolution with competitive sharing and a hall of fame) beats method 8", "success",
      10, 8, ">"),
+    # issue 49 (docs/MODEL.md "The robots' optimiser"): the robots bred by CMA-ES instead of the paper's GA
+    ("method 11 (the modified co-evolution with sharing and inter-generation fitness, and CMA-ES robots) beats "
+     "method 8", "success", 11, 8, ">"),
+    ("method 12 (a new random start each generation, and CMA-ES robots) beats method 2", "success", 12, 2, ">"),
+    ("co-evolved patterns still pay with CMA-ES robots: method 11 beats method 12", "success", 11, 12, ">"),
 )
 TARGET_PERCENT = 90.0  # issue 13's target for the mean success of methods 9 and 10 (the paper's best mean: 68.5)
 MEASURES = {"success": "success rate (%)", "sharp_drops": "sharp drops per run",
