@@ -1,4 +1,4 @@
-"""Run one of the paper's eight methods (or 9-10 beyond it): python scripts/coevolve.py --method 5"""
+"""Run one of the paper's eight methods (or 9-12 beyond it): python scripts/coevolve.py --method 5"""
 
 
 import json
@@ -13,8 +13,9 @@ GRID_LAMPS = 5  # lamp positions of an any-goal run's grid.png (scripts/evaluate
 
 def parse(argv=None):
     p = cli_parser("evolve", __doc__)
-    p.add_argument("--method", type=int, help="1-8, as in the paper's section 5, or 9-10 beyond it "
-                   "(competitive sharing + hall of fame, docs/MODEL.md; default 5)")
+    p.add_argument("--method", type=int, help="1-8, as in the paper's section 5, or 9-12 beyond it "
+                   "(9-10: competitive sharing + hall of fame; 11-12: methods 8 and 2 with CMA-ES robots; "
+                   "docs/MODEL.md; default 5)")
     p.add_argument("--config", type=Path, help="a config file instead of configs/methodN.yaml")
     p.add_argument("--arena", action="append", help="arena file (default: the config's, arena/paper.xml); "
                    "repeat it to evolve on several layouts (each pattern then picks one)")
@@ -97,7 +98,8 @@ def main(argv=None):
     backend = backend_for(cfg, worlds)
     if args.preset in config.PRESET_NOTES:
         print(config.PRESET_NOTES[args.preset].format(method=cfg.method), file=sys.stderr)
-    print(f"method {cfg.method} ({cfg.coevolution.scheme}), {cfg.robots.population} robots, "
+    robots = "robots" if cfg.robots.optimizer == "ga" else "CMA-ES robots"
+    print(f"method {cfg.method} ({cfg.coevolution.scheme}), {cfg.robots.size()} {robots}, "
           f"{cfg.patterns.population} patterns, {cfg.generations} generations -> {rundir.path}",
           file=sys.stderr, flush=True)
     # after the header, which would break a bar drawn before it
