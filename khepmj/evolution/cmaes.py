@@ -30,7 +30,7 @@ from threadpoolctl import threadpool_limits
 from khepmj.config import Config
 from khepmj.errors import KhepmjError
 from khepmj.evolution import ga
-from khepmj.evolution.robot_optimizer import Bred
+from khepmj.evolution.breeding import Bred
 from khepmj.sim.controller import GENOME_LENGTH
 from khepmj.world.noise import derive_seed
 
