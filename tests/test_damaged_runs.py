@@ -21,6 +21,7 @@ READS = {
     "evaluate": ("config.yaml", "best.npz", "tree.npz"),
     "render": ("config.yaml", "best.npz", "tree.npz"),
     "explain": ("config.yaml", "best.npz", "tree.npz"),
+    "view": ("config.yaml", "best.npz", "tree.npz"),
 }
 CASES = [(command, name) for command, names in READS.items() for name in names]
 
@@ -46,6 +47,8 @@ def _command(command: str, run: Path, name: str, elsewhere: Path) -> list[str]:
         "evaluate": [str(SCRIPTS / "evaluate.py"), source, "--trials", "1", "--no-progress"],
         "render": [str(SCRIPTS / "render.py"), source, "--out", str(elsewhere / "v.mp4"), "--steps", "4"],
         "explain": [str(SCRIPTS / "explain.py"), source, "--out", str(elsewhere / "explained")],
+        # the viewer checks its inputs before it looks for a display, so no display is needed here
+        "view": [str(SCRIPTS / "view.py"), source, "--steps", "4"],
     }[command]
 
 
