@@ -63,3 +63,14 @@ def test_the_readme_snippet_runs(tmp_path):
     r = subprocess.run([sys.executable, "-c", found.group(1)], capture_output=True, text=True, cwd=tmp_path,
                        timeout=600, env=ENV)
     assert r.returncode == 0, r.stderr
+
+
+def test_the_faces_examples_run():
+    """The docstring examples of khepmj and khepmj.evolution.api (what `help(khepmj)` shows) run as written."""
+    import doctest
+
+    import khepmj.evolution.api as api
+
+    for module in (khepmj, api):
+        result = doctest.testmod(module)
+        assert result.attempted > 0 and result.failed == 0, module.__name__
