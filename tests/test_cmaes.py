@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from cli import one_line_error
+from test_coevolution import _evolution  # the same small Evolution on the local backend
 
 from khepmj import config
 from khepmj.backends.local import LocalBackend, SimulatorSettings
@@ -18,14 +19,6 @@ from khepmj.evolution.coevolution import Evolution, State, initial_state
 
 ROOT = Path(__file__).resolve().parent.parent
 SMALL = ["robots.population=12", "patterns.population=5", "evaluation.max_steps=60"]
-
-
-def _evolution(world, method, overrides=()):
-    cfg, _ = config.load(method, overrides=list(overrides))
-    ev = cfg.evaluation
-    backend = LocalBackend(SimulatorSettings(str(world.arena_path), ev.max_steps, ev.goal_radius_mm,
-                                             ev.noise, ev.occlusion), threads=2, world=world)
-    return cfg, Evolution(cfg, world, backend.evaluate)
 
 
 def _through_npz(state: State) -> State:
