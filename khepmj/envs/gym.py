@@ -25,7 +25,7 @@ import numpy as np
 from gymnasium import spaces
 
 from khepmj.envs.dm import KheperaEnv, observation_specs
-from khepmj.envs.registration import register
+from khepmj.envs.registration import ENV_ID, register  # noqa: F401 (ENV_ID: also read from here)
 from khepmj.errors import KhepmjError
 from khepmj.fitness import MAX_STEPS
 from khepmj.sim import controller
