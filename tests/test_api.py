@@ -30,6 +30,7 @@ def test_evolve_in_memory_gives_the_log_rows_of_the_command(tmp_path):
     for a, b in zip(memory.log, folder.log):
         assert {c: a[c] for c in SAME} == {c: b[c] for c in SAME}
     np.testing.assert_array_equal(memory.best, folder.best)
+    assert memory.best_fitness == folder.best_fitness == folder.log[-1]["best_selection"]
     assert memory.path is None and folder.path == out
 
 

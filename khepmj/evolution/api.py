@@ -32,8 +32,8 @@ class Run:
 
     config: config_module.Config
     log: list[dict]
-    best: np.ndarray  # the (323,) genome of the best robot of the last generation
-    best_fitness: float
+    best: np.ndarray  # the (323,) genome of the best robot of the last generation (best.npz)
+    best_fitness: float  # the score it was chosen by: the last row's best_selection
     path: Path | None = None  # the run folder; None for a run kept in memory
     state: State | None = None  # where evolution stands (None for a run read back from a folder)
 
@@ -117,7 +117,7 @@ def load_run(path: str | Path) -> Run:
     best = load_controller(rundir.path)
     if best.is_tree:
         raise KhepmjError(f"{rundir.path / 'best.npz'}: a tree, not a run's MLP genome")
-    fitness = float(log[-1]["best_fitness"]) if log else float("nan")
+    fitness = float(log[-1]["best_selection"]) if log else float("nan")  # what best.npz was chosen by
     return Run(cfg, log, best.controller, fitness, rundir.path)
 
 
