@@ -143,7 +143,8 @@ def layouts_table(root: Path, studies: list) -> list:
         found.append({int(r["claim"]): r for r in read_claims(source)} if source.is_file() else {})
     names = [Path(s).name for s in studies]
     columns = " | ".join(f"{n} (`{s}`)" for n, s in zip(names, studies))
-    out = [f"| # | claim (1-12: the paper's, in its words; 13-14: beyond it) | {columns} | on all {len(studies)} "
+    out = [f"| # | claim (1-{len(CLAIMS)}: the paper's, in its words; {len(CLAIMS) + 1}-{len(CLAIMS) + len(BEYOND)}: "
+           f"beyond it) | {columns} | on all {len(studies)} "
            "layouts |", "|---|---|" + "---|" * (len(studies) + 1)]
     robust, everywhere = [], 0
     for k, (text, measure, first, second, sense) in enumerate(CLAIMS + BEYOND, 1):

@@ -158,7 +158,7 @@ def test_a_missing_or_wrong_source_names_it(tmp_path):
     np.savez(tmp_path / "weights.npz", w=np.zeros(3))
     (tmp_path / "a.npz").write_text("not a zip")
     for source, needle in [(tmp_path / "nothere", "no such run folder"), (tmp_path / "weights.npz", "no key 'genome'"),
-                           (tmp_path, "has no best.npz"), (tmp_path / "a.npz", "not a readable .npz")]:
+                           (tmp_path, "has no best.npz"), (tmp_path / "a.npz", "cut short or damaged")]:
         with pytest.raises(KhepmjError, match=re.escape(needle)):
             view_command(source)
 

@@ -52,7 +52,7 @@ def load_controller(source) -> Loaded:
     elif path.exists():
         npz_path = path
     else:
-        raise KhepmjError(f"{source}: not found (give a run folder holding best.npz, "
+        raise KhepmjError(f"{source}: not found, no such run folder or file (give a run folder holding best.npz, "
                           "a controller .npz or a tree.npz)")
     arrays = read_npz(npz_path, "a controller .npz (key 'genome') nor a tree.npz")
     if is_tree_file(arrays):

@@ -15,7 +15,8 @@ RUN = ["--method", "2", "--seed", "4", "--no-progress", "--generations", "4", "-
 
 def script(name, *args):
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    return subprocess.run([sys.executable, str(ROOT / "research" / name), *args], capture_output=True, text=True,
+    folder = "research" if (ROOT / "research" / name).is_file() else "scripts"  # coevolve.py is a user's script
+    return subprocess.run([sys.executable, str(ROOT / folder / name), *args], capture_output=True, text=True,
                           env=env, cwd=ROOT, timeout=600)
 
 

@@ -94,16 +94,16 @@ def test_the_layouts_table_sets_the_claims_side_by_side_and_names_the_robust_one
     page.write_text(f"<!-- lead layouts: studies/a studies/b studies/c -->\n{END}\n")
     assert rewrite(page, tmp_path)
     lines = page.read_text().split("\n")
-    assert lines[1] == ("| # | claim (1-12: the paper's, in its words; 13-14: beyond it) | a (`studies/a`) "
+    assert lines[1] == ("| # | claim (1-12: the paper's, in its words; 13-17: beyond it) | a (`studies/a`) "
                         "| b (`studies/b`) | c (`studies/c`) | on all 3 layouts |")
-    assert len([line for line in lines if line.startswith("| ") and line[2].isdigit()]) == 14  # every claim
+    assert len([line for line in lines if line.startswith("| ") and line[2].isdigit()]) == 17  # every claim
     row1 = next(line for line in lines if line.startswith("| 1 |"))
     assert row1 == ("| 1 | method 3 is below method 2 (co-evolution alone does not beat the GA with random starts): "
                     "2 > 3 (points) | -19.6 [-29.3, -9.1], p 0.0034 (3 > 2), refuted; Holm 0.048, survives "
                     "| -19.6 [-29.3, -9.1], p 0.0034 (3 > 2), refuted; Holm 0.090, does not survive | not run "
                     "| no: not run on c |")
     assert lines[-3] == ("Robust (one verdict, confirmed or refuted, on all 3 layouts): none. "
-                         "Judged on all 3: 0 of the 14 claims.")
+                         "Judged on all 3: 0 of the 17 claims.")
     # the third layout arrives: claim 1 holds the same way on all three, claim 12 does not
     _study(tmp_path, "", "c")
     (tmp_path / "studies/c/claims.csv").write_text(header + refuted_1 + not_shown_12)
@@ -116,7 +116,7 @@ def test_the_layouts_table_sets_the_claims_side_by_side_and_names_the_robust_one
     assert row12.endswith("| no: the verdicts differ |")
     assert next(line for line in lines if line.startswith("| 2 |")).endswith("| no: not run on a, b, c |")
     assert lines[-3] == ("Robust (one verdict, confirmed or refuted, on all 3 layouts): 1 (refuted). "
-                         "Judged on all 3: 2 of the 14 claims.")
+                         "Judged on all 3: 2 of the 17 claims.")
     assert not rewrite(page, tmp_path)
     # a claims.csv from before the Holm columns, or a study folder without its report, is one clear error
     (tmp_path / "studies/c/claims.csv").write_text(header.replace(",holm_adjusted_p,holm_survives", "")
