@@ -2,7 +2,7 @@
 """What single changes to the model's options cost or save, and whether they are exact.
 
 MuJoCo's open loop (one `mujoco.rollout` call on one thread) of the evaluator's robots
-under the very controls the closed loop chose (scripts/bench.py's record_controls), once
+under the very controls the closed loop chose (khepmj/cli/bench.py's record_controls), once
 per variant, interleaved over repeats; a variant is exact when every final state equals
 the reference's bit for bit. The reference is the model as it was before issue 11
 (midphase and island discovery on); `speed` is World's exact set (SPEED_FLAGS); `quiet`
@@ -20,7 +20,6 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
@@ -83,9 +82,9 @@ def variant(world, name: str) -> mujoco.MjModel:
 
 
 def main() -> int:
-    import bench
     from mujoco import rollout
 
+    from khepmj.cli import bench
     from khepmj.world.world import World
 
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)

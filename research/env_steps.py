@@ -36,10 +36,9 @@ def main(argv=None):
     p.add_argument("--json", type=Path)
     args = p.parse_args(argv)
 
-    from rl_baseline import env_steps
-
     from khepmj import config
     from khepmj.backends.local import LocalBackend
+    from khepmj.cli.rl import env_steps
     from khepmj.evolution.coevolution import Evolution, initial_state
     from khepmj.sim.from_config import settings_for
     from khepmj.sim.protocol import success_rate
