@@ -31,20 +31,21 @@ def _run(args, **kw):
     return subprocess.run(COEVOLVE + args, capture_output=True, text=True, cwd=ROOT, **kw)
 
 
-@pytest.fixture(scope="module")
-def reference(tmp_path_factory):
-    out = tmp_path_factory.mktemp("ref") / "run"
-    r = _run(TINY + ["--generations", "5", "--threads", "2", "--out", str(out)])
+def _reference(tmp_path_factory, name, args):
+    out = tmp_path_factory.mktemp(name) / "run"
+    r = _run(args + ["--generations", "5", "--threads", "2", "--out", str(out)])
     assert r.returncode == 0, r.stderr
     return out
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    return _reference(tmp_path_factory, "ref", TINY)
 
 
 @pytest.fixture(scope="module")
 def cma_reference(tmp_path_factory):
-    out = tmp_path_factory.mktemp("ref-cma") / "run"
-    r = _run(TINY_CMA + ["--generations", "5", "--threads", "2", "--out", str(out)])
-    assert r.returncode == 0, r.stderr
-    return out
+    return _reference(tmp_path_factory, "ref-cma", TINY_CMA)
 
 
 # the GA's run and CMA-ES's: a test of either takes its run and the arguments that made it

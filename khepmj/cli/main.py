@@ -7,10 +7,6 @@ import sys
 from khepmj.cli.common import run
 from khepmj.errors import KhepmjError
 
-# the same packages as khepmj.viz.gl.DEBIAN_PACKAGES, which cannot be imported before MuJoCo loads
-GL_HINT = ("on Debian/Ubuntu apt-get install libegl1 libgl1 libopengl0 libgl1-mesa-dri for egl; "
-           "libosmesa6 for osmesa")
-
 # command -> (module under khepmj.cli, what it does); each module has main(argv) -> int
 COMMANDS = {
     "evolve": ("evolve", "run one of the methods (the paper's 1-8, 9-10 beyond it) into a run folder"),
@@ -57,6 +53,9 @@ def check_mujoco_loads() -> None:
     library fails there, before any command could say so; say it in one line."""
     import warnings
 
+    from khepmj.viz.gl import DEBIAN_PACKAGES  # imports no MuJoCo
+
+    hint = "on Debian/Ubuntu apt-get install " + "; ".join(f"{p} for {b}" for b, p in DEBIAN_PACKAGES.items())
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # GLFW's "no DISPLAY": off-screen rendering needs none
@@ -65,7 +64,7 @@ def check_mujoco_loads() -> None:
     except (ImportError, AttributeError, RuntimeError, OSError) as exc:
         detail = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise KhepmjError(f"MUJOCO_GL={os.environ.get('MUJOCO_GL', '')}: mujoco cannot load this OpenGL back end "
-                          f"({detail}); {GL_HINT}, or unset MUJOCO_GL to let khepmj choose") from None
+                          f"({detail}); {hint}, or unset MUJOCO_GL to let khepmj choose") from None
 
 
 def console() -> None:
