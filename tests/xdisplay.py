@@ -43,8 +43,12 @@ def virtual_display(size: str = "1024x768"):
 
 
 def window_names(display: str) -> str:
-    return subprocess.run(["xwininfo", "-root", "-tree", "-display", display], capture_output=True, text=True,
-                          check=True).stdout
+    """xwininfo's tree of the display's windows; "" when a window came or went while xwininfo walked the tree
+    (it then exits 1 with "Bad Window"), so a caller asks again rather than fails on that race."""
+    tree = subprocess.run(["xwininfo", "-root", "-tree", "-display", display], capture_output=True, text=True)
+    if tree.returncode != 0 and "Bad Window" not in tree.stderr and "Bad Drawable" not in tree.stderr:
+        raise AssertionError(f"xwininfo could not read {display}: {tree.stderr.strip()}")
+    return tree.stdout if tree.returncode == 0 else ""
 
 
 def wait_for_window(display: str, name: str, timeout_s: float = 60.0) -> None:
