@@ -1,14 +1,17 @@
-"""Milliseconds per video frame, the trail drawn both ways (khepmj.viz.trail): "geoms" (boxes in the
-MuJoCo scene, the old way) and "overlay" (painted over the rendered picture, the default).
+"""Milliseconds per video frame, drawn three ways: "geoms" (the trail as boxes in the MuJoCo scene,
+the first way), "whole" (the trail painted over the picture, khepmj.viz.trail, the whole scene
+rendered each frame) and "patch" (the default: the trail painted over a still of the arena rendered
+once, with the robot's square rendered into it, khepmj.viz.patch).
 
   python scripts/bench_render.py [--frames 50] [--sizes 480x480 320x240] \
       [--json docs/data/performance/bench-render.json]
 
 Per size, the median over --frames frames with a TRAIL_POINTS-point trail (a 2000-step path, the
-most expensive), each frame drawn both ways one after the other (in turn first) so that a busy
-machine slows both alike; the bare frame (pose and render, no trail); the overlay's own painting;
-and the whole write_video pipeline per frame both ways: a 2000-step run filmed in --frames frames
-(its trail growing to TRAIL_POINTS points), the simulation, the view's set-up and H.264 included.
+most expensive), each frame drawn all three ways one after the other (in turn first or last) so
+that a busy machine slows them alike; the bare frame (pose and a whole render, no trail); the
+overlay's own painting; and the whole write_video pipeline per frame, geoms and the default: a
+2000-step run filmed in --frames frames (its trail growing to TRAIL_POINTS points), the
+simulation, the view's set-up (the still included) and H.264 included.
 """
 
 import argparse
@@ -50,12 +53,14 @@ def main() -> int:
     sizes = {}
     for text in args.sizes:
         width, height = (int(v) for v in text.split("x"))
-        views = {kind: render.TopDownView(world, (width, height), kind) for kind in trail.TRAILS}
-        ms = {"bare": [], "geoms": [], "overlay": [], "overlay_painting": []}
+        views = {"geoms": render.TopDownView(world, (width, height), "geoms"),
+                 "whole": render.TopDownView(world, (width, height), patch=False),
+                 "patch": render.TopDownView(world, (width, height))}
+        ms = {"bare": [], **{kind: [] for kind in views}, "overlay_painting": []}
         for i, step in enumerate(np.linspace(1000, 2000, args.frames).astype(int)):
-            for kind in trail.TRAILS[::1 if i % 2 else -1]:
+            for kind in list(views)[::1 if i % 2 else -1]:
                 ms[kind].append(_ms(views[kind].frame, path, int(step)))
-            view = views["overlay"]
+            view = views["whole"]
             view.pose(*path[step])
             view.renderer.update_scene(view.data, view.camera)
             ms["bare"].append(_ms(view.renderer.render))
@@ -71,14 +76,16 @@ def main() -> int:
                                        max_steps=2000, size=(width, height), every=2000 // args.frames, hold_s=0,
                                        trail=kind)
                 figures[f"write_video_{kind}_ms"] = round(1000 * (time.perf_counter() - start) / n, 2)
-        figures["geoms_over_overlay"] = round(figures["geoms_ms"] / figures["overlay_ms"], 2)
-        figures["overlay_over_bare"] = round(figures["overlay_ms"] / figures["bare_ms"], 2)
+        figures["whole_over_patch"] = round(figures["whole_ms"] / figures["patch_ms"], 2)
+        figures["geoms_over_patch"] = round(figures["geoms_ms"] / figures["patch_ms"], 2)
         sizes[text] = figures
         print(f"{text}: {figures['bare_ms']:.1f} ms bare frame; with a {trail.TRAIL_POINTS}-point trail "
-              f"{figures['geoms_ms']:.1f} ms as geoms, {figures['overlay_ms']:.1f} ms as overlay "
-              f"({figures['geoms_over_overlay']:.2f}x; painting {figures['overlay_painting_ms']:.1f} ms); "
-              f"write_video {figures['write_video_geoms_ms']:.1f} -> {figures['write_video_overlay_ms']:.1f} ms "
-              f"per frame ({n} frames of a 2000-step run, simulation and H.264 included)")
+              f"{figures['geoms_ms']:.1f} ms as geoms, {figures['whole_ms']:.1f} ms painted over the whole "
+              f"scene, {figures['patch_ms']:.1f} ms painted over the still and the robot's square "
+              f"({figures['whole_over_patch']:.2f}x faster than whole; painting "
+              f"{figures['overlay_painting_ms']:.1f} ms); write_video {figures['write_video_geoms_ms']:.1f} -> "
+              f"{figures['write_video_overlay_ms']:.1f} ms per frame ({n} frames of a 2000-step run, "
+              "simulation and H.264 included)")
     if args.json:
         args.json.write_text(json.dumps({
             "date": datetime.date.today().isoformat(), "command": "python " + " ".join(sys.argv),

@@ -158,18 +158,42 @@ def test_the_overlay_trail_looks_as_the_geoms_trail(long_path, size):
     from khepmj.world.world import World
 
     world = World("paper")
-    frames = {}
+    frames, bares = {}, {}
     for trail in ("geoms", "overlay"):
         view = render.TopDownView(world, size, trail)
         frames[trail] = view.frame(long_path, 1500).astype(int)
-        bare = view.frame(long_path[1500:1501], 0).astype(int)  # the robot where it stands, no trail
+        bares[trail] = view.frame(long_path[1500:1501], 0).astype(int)  # the robot where it stands, no trail
         view.close()
-    ink = {k: np.abs(f - bare).sum(axis=-1) for k, f in frames.items()}  # the trail and the start mark
+    ink = {k: np.abs(f - bares[k]).sum(axis=-1) for k, f in frames.items()}  # the trail and the start mark
+    bare = bares["overlay"]
     assert 0.75 < ink["overlay"].sum() / ink["geoms"].sum() < 1.33, {k: v.sum() for k, v in ink.items()}
     seen = ink["geoms"] > 40
     assert seen.sum() > 3 and (ink["overlay"][seen] > 15).mean() > 0.9  # where the boxes show, the line does
     robot = (bare[..., 1] - bare[..., 0] > 25) & (bare[..., 1] - bare[..., 2] > 15)
     assert robot.sum() > 3 and np.array_equal(frames["overlay"][robot], bare[robot])
+
+
+@pytest.mark.parametrize("size, goal", [((480, 480), None), ((96, 64), None), ((480, 480), (300.0, 700.0))])
+def test_a_frame_of_the_still_and_the_robots_square_is_the_whole_scenes(long_path, size, goal):
+    """The default frame (a still rendered once, the robot's square rendered into it: khepmj.viz.patch)
+    shows what rendering the whole scene shows: the same pixels everywhere but at the robot's edges,
+    sampled 2 x 2 instead of multisampled; the lamp where the job has it."""
+    from khepmj.world.world import World
+
+    world = World("paper")
+    views = [render.TopDownView(world, size), render.TopDownView(world, size, patch=False)]
+    for step in (0, 700, 1500, 2000):
+        fast, whole = (v.frame(long_path, step, goal).astype(int) for v in views)
+        off = np.abs(fast - whole).max(axis=-1)
+        rows, cols = np.nonzero(off)
+        col, row = views[0].overlay.project(long_path[step:step + 1, :2] / 1000.0, 0.0)[0]
+        n = views[0].patch.size
+        assert np.all(np.abs(cols + 0.5 - col) <= n) and np.all(np.abs(rows + 0.5 - row) <= n), step  # near the robot
+        assert (off > 8).sum() <= 0.15 * n * n and off.sum() <= 4.0 * n * n, (step, (off > 8).sum(), off.sum(), n)
+    views[0].patch.size = 3  # a robot too large for its square: the frame is rendered whole, exactly
+    assert np.array_equal(views[0].frame(long_path, 900, goal), views[1].frame(long_path, 900, goal))
+    for view in views:
+        view.close()
 
 
 def test_a_view_refuses_an_unknown_trail(corner_world):

@@ -25,6 +25,7 @@ from khepmj.sim.simulator import BatchSimulator, Jobs, Outcomes
 from khepmj.sim.tree import TreeController
 from khepmj.sim.visits import visit
 from khepmj.viz import gl
+from khepmj.viz.patch import RobotPatch
 from khepmj.viz.pictures import grid_figure, plan_bounds_mm, save_png
 from khepmj.viz.trail import TRAILS, Overlay, add_box, add_geoms, render_with_depth
 from khepmj.world.noise import derive_seed
@@ -40,6 +41,7 @@ GRID_PATHS = 5  # paths drawn on the grid picture: test points spread over the g
 SUFFIXES = (".mp4", ".gif")
 
 START_RGB = (1.0, 1.0, 1.0)
+OUT_OF_SIGHT = (-1e5, -1e5, 0.0)  # a pose that puts the robot outside every picture
 WALL_TOP_M = 0.06  # the camera must fit the tops of the walls, nearer to it than the floor
 _SEED_ROLE = 7_101
 
@@ -100,9 +102,13 @@ def rules_in_force(tree: TreeController, sim: BatchSimulator, starts, seed: int 
 
 class TopDownView:
     """A top-down picture of the world with the robot posed anywhere (no physics); trail: how the
-    path is drawn, "overlay" (painted over the picture) or "geoms" (boxes in the scene; khepmj.viz.trail)."""
+    path is drawn, "overlay" (painted over the picture) or "geoms" (boxes in the scene; khepmj.viz.trail).
+    With the overlay, a frame is a still of the arena rendered once per start and lamp, with the
+    robot's few pixels rendered into it (khepmj.viz.patch); patch=False renders the whole scene each
+    frame (what the tests compare it with)."""
 
-    def __init__(self, world: World, size: tuple[int, int] = DEFAULT_SIZE, trail: str = "overlay"):
+    def __init__(self, world: World, size: tuple[int, int] = DEFAULT_SIZE, trail: str = "overlay",
+                 patch: bool = True):
         gl.choose()
         width, height = _check_size(size)
         if trail not in TRAILS:
@@ -116,6 +122,12 @@ class TopDownView:
         self.data = mujoco.MjData(model)
         self.camera = _top_down_camera(world, width / height)
         self.overlay = Overlay(self) if trail == "overlay" else None
+        self.patch = None
+        if self.overlay is not None and patch:
+            robot = [g for g in range(model.ngeom) if int(model.geom_bodyid[g]) in world.robot_bodies]
+            self.patch = RobotPatch(self.renderer, model, self.data, self.camera, robot, world.free_cells(),
+                                    self.pose)
+        self._still, self._still_of = None, None
 
     def pose(self, x_mm: float, y_mm: float, heading: float) -> None:
         q = self.world.base_qpos
@@ -126,21 +138,40 @@ class TopDownView:
     def frame(self, path: np.ndarray, step: int, goal_mm=None) -> np.ndarray:
         """The robot at path[step] with its path so far as a trail: (H, W, 3) uint8; the lamp at
         goal_mm (None: where the arena has it)."""
-        self.pose(*path[step])
+        def start_mark(scene):  # the start: a white disc under the trail
+            add_box(scene, (path[0, 0] / 1000.0, path[0, 1] / 1000.0, 0.0005), (0.012, 0.012, 0.0005), 0.0,
+                    START_RGB, mujoco.mjtGeom.mjGEOM_CYLINDER)
+
+        if self.patch is not None:
+            still_of = (tuple(path[0, :2]), None if goal_mm is None else tuple(np.asarray(goal_mm, float)))
+            if still_of != self._still_of:
+                self._still, self._still_of = self._render(OUT_OF_SIGHT, goal_mm, start_mark), still_of
+            self._place(path[step], goal_mm)
+            return self.overlay.draw(*self.patch.frame(self._still, start_mark), path[:step + 1])
+        if self.overlay is not None:
+            return self.overlay.draw(*self._render(path[step], goal_mm, start_mark), path[:step + 1])
+        self._place(path[step], goal_mm)
+        self.renderer.update_scene(self.data, self.camera)
+        start_mark(self.renderer.scene)
+        add_geoms(self.renderer.scene, path[:step + 1])
+        return self.renderer.render().copy()
+
+    def _place(self, pose, goal_mm) -> None:
+        self.pose(*pose)
         if goal_mm is not None:
             self.world.place_lamp(self.world.render_model, self.data, goal_mm)
+
+    def _render(self, pose, goal_mm, decorate) -> tuple[np.ndarray, np.ndarray]:
+        """The whole scene's (rgb, depth), the robot at pose."""
+        self._place(pose, goal_mm)
         self.renderer.update_scene(self.data, self.camera)
-        scene = self.renderer.scene
-        # the start: a white disc under the trail
-        add_box(scene, (path[0, 0] / 1000.0, path[0, 1] / 1000.0, 0.0005), (0.012, 0.012, 0.0005), 0.0, START_RGB,
-                mujoco.mjtGeom.mjGEOM_CYLINDER)
-        if self.overlay is None:
-            add_geoms(scene, path[:step + 1])
-            return self.renderer.render().copy()
-        return self.overlay.draw(*render_with_depth(self.renderer), path[:step + 1])
+        decorate(self.renderer.scene)
+        return render_with_depth(self.renderer)
 
     def close(self) -> None:
         self.renderer.close()
+        if self.patch is not None and self.patch.renderer is not None:
+            self.patch.renderer.close()
 
 
 def write_video(genome, world: World, path, starts=None, max_steps: int = MAX_STEPS,

@@ -348,6 +348,11 @@ class World:
                               f"robot's centre (35 mm clear of obstacles) never comes within {radius:g} mm of it")
 
     # --- rendering ---------------------------------------------------------------
+    @property
+    def robot_bodies(self) -> frozenset:
+        """The robot's body ids in model and render_model: what moves in a picture."""
+        return frozenset(self._robot_bodies)
+
     def place_lamp(self, model: mujoco.MjModel, data: mujoco.MjData, goal_mm) -> None:
         """Draw the goal lamp at goal_mm (a job's own lamp) in a picture of data, after its kinematics:
         the `lamp` site, and a light named `lamp` when the arena has one. Physics never reads them."""
