@@ -14,6 +14,7 @@ from pathlib import Path
 import yaml
 
 from khepmj.errors import KhepmjError
+from khepmj.files import read_yaml
 from khepmj.resources import CONFIG_DIR
 from khepmj.world import motion
 
@@ -172,28 +173,10 @@ def flatten(d: dict, prefix: str = "") -> dict:
     return out
 
 
-def read_yaml(path: Path) -> dict:
-    try:
-        text = Path(path).read_text()
-    except FileNotFoundError:
-        raise KhepmjError(f"config file {path} not found") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" line {mark.line + 1}" if mark else ""
-        raise KhepmjError(f"config file {path}{where}: malformed YAML ({getattr(exc, 'problem', exc)})") from None
-    if data is None:
-        return {}
-    if not isinstance(data, dict):
-        raise KhepmjError(f"config file {path}: must be a mapping of keys to values")
-    return data
-
-
 def load_file(path: Path) -> tuple[dict, list]:
     """The merged raw mapping of a file and its `base:` chain, and the files read."""
     path = Path(path)
-    data = read_yaml(path)
+    data = read_yaml(path, "config file")
     files = [path]
     base = data.pop("base", None)
     if base is not None:

@@ -48,17 +48,32 @@ def read_text(path) -> str:
     return text
 
 
-def read_yaml(path) -> dict:
-    """A YAML mapping (an empty file is an empty one)."""
+def read_yaml(path, what: str | None = None) -> dict:
+    """A YAML mapping (an empty file is an empty one). what: for a file a user wrote, what to call it
+    ("config file", "study file"): it may end without a line break, and a message names it so;
+    None: a file khepmj wrote (into a run folder), cut short when it stops in the middle of a line."""
     path = Path(path)
+    name = f"{what} {path}" if what else str(path)
+    if what is None:
+        text = read_text(path)
+    else:
+        try:
+            text = path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise KhepmjError(f"{name} not found") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise KhepmjError(f"{name}: cannot be read ({_first_line(exc)})") from None
     try:
-        data = yaml.safe_load(read_text(path))
+        data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
-        raise KhepmjError(f"{path}: malformed YAML ({_first_line(exc)})") from None
+        mark = getattr(exc, "problem_mark", None)
+        where = f" line {mark.line + 1}" if mark else ""
+        raise KhepmjError(f"{name}{where}: malformed YAML ({getattr(exc, 'problem', None) or _first_line(exc)})") \
+            from None
     if data is None:
         return {}
     if not isinstance(data, dict):
-        raise KhepmjError(f"{path}: must be a YAML mapping of keys to values, not a {type(data).__name__}")
+        raise KhepmjError(f"{name}: must be a YAML mapping of keys to values, not a {type(data).__name__}")
     return data
 
 

@@ -100,7 +100,11 @@ def test_bad_inputs(reference, tmp_path):
     assert "must be an integer" in one_line_error(_run(["--set", "generations=many"]))
     bad = tmp_path / "bad.yaml"
     bad.write_text("robots: [1,\n")
-    assert "malformed YAML" in one_line_error(_run(["--config", str(bad)]))
+    assert f"config file {bad} line 2: malformed YAML" in one_line_error(_run(["--config", str(bad)]))
+    bad.write_bytes(b"robots:\n  population: \xff\n")  # not UTF-8 text
+    assert f"config file {bad}: cannot be read" in one_line_error(_run(["--config", str(bad)]))
+    bad.write_text("- robots\n- seed")
+    assert "must be a YAML mapping of keys to values, not a list" in one_line_error(_run(["--config", str(bad)]))
     no_lamp = tmp_path / "nolamp.xml"
     no_lamp.write_text((ROOT / "arena" / "empty.xml").read_text().replace('name="lamp"', 'name="sun"'))
     assert "no site named 'lamp'" in one_line_error(_run(["--arena", str(no_lamp), "--out", str(tmp_path / "x")]))

@@ -15,6 +15,7 @@ import yaml
 from khepmj import config
 from khepmj.errors import KhepmjError
 from khepmj.evolution.runs import atomic_write
+from khepmj.files import read_yaml
 
 STUDY = "study.yaml"
 CELL = "cell.json"
@@ -97,7 +98,7 @@ def parse_sets(assignments) -> dict:
 
 
 def read_study_file(path: Path) -> dict:
-    data = config.read_yaml(path)
+    data = read_yaml(path, "study file")
     for key in data:
         if key not in FILE_KEYS:
             raise KhepmjError(f"study file {path}: unknown key '{key}' (accepted: {', '.join(FILE_KEYS)})")
