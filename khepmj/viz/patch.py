@@ -1,9 +1,10 @@
 """Frames of a fixed camera in which only the robot moves: a still picture of the scene without the
 robot, rendered once, and per frame only the few pixels around the robot.
 
-Why: on Mesa's software rasteriser (llvmpipe, EGL without a GPU) a multisampled render costs about
-16 ms whatever its size (the resolve of the samples) and a whole 480x480 frame about 30 ms, while a
-square of 40 pixels rendered without multisampling costs a few. So the still is rendered with the
+Why: on Mesa's software rasteriser (llvmpipe, EGL without a GPU) a multisampled render costs
+several milliseconds even for a small square and about 10 for a whole 480x480 frame, while a square
+rendered without multisampling costs under one (research/render_costs.py, docs/RENDER.md). So the
+still is rendered with the
 model's multisampling (`vis.quality.offsamples`), as every frame was before, and each frame renders
 a square around the robot with the whole view's projection cut down to the square's pixels (an
 off-axis frustum, `mjvGLCamera.frustum_*`), at SUPERSAMPLE x SUPERSAMPLE samples a pixel, no
