@@ -68,3 +68,18 @@ def test_a_file_cut_short_is_one_line_naming_it(run_folder, command, name, tmp_p
     assert str(cut) in line, line
     assert {p.name: p.read_bytes() for p in run.iterdir()} == before, "nothing in the folder changed"
     assert list(elsewhere.iterdir()) == [], "nothing written"
+
+
+def test_a_checkpoint_gone_from_a_run_past_generation_0_is_refused_and_nothing_is_wiped(run_folder, tmp_path):
+    """A run folder without its checkpoint.npz (deleted, or copied without it as the studies' committed cells
+    are) would start again from generation 0 and rewrite its log: --resume refuses it in one line instead."""
+    run = tmp_path / "run"
+    shutil.copytree(run_folder, run)
+    (run / "checkpoint.npz").unlink()
+    before = {p.name: p.read_bytes() for p in run.iterdir()}
+    r = subprocess.run([sys.executable, *_command("resume", run, "", tmp_path)], capture_output=True, text=True,
+                       cwd=ROOT, timeout=300)
+    line = one_line_error(r)
+    assert f"{run / 'checkpoint.npz'}: missing" in line and "holds 2 generations" in line, line
+    assert f"--config {run / 'config.yaml'}" in line
+    assert {p.name: p.read_bytes() for p in run.iterdir()} == before, "nothing in the folder changed"

@@ -175,8 +175,20 @@ class RunDir:
 
 
 def open_state(rundir: RunDir, cfg, world) -> State:
-    """Where a run stands: its last checkpoint (log rows past it dropped), or generation 0."""
-    state = rundir.load_checkpoint() or initial_state(cfg, world)
+    """Where a run stands: its last checkpoint (log rows past it dropped), or generation 0.
+
+    Without a checkpoint, a log may hold generation 0 only (a kill before its first checkpoint was
+    written); a row of a later generation means the checkpoint was there and is gone (deleted, or
+    a run folder copied without it, as the studies' committed cells are): refused, so that the log
+    is not wiped and the run silently done again from generation 0."""
+    state = rundir.load_checkpoint()
+    if state is None:
+        done = {int(float(r["generation"])) for r in rundir.log()}
+        if done - {0}:
+            raise KhepmjError(f"{rundir.path / CHECKPOINT}: missing, while {rundir.path / LOG} holds {len(done)} "
+                              "generations: the run cannot go on from where it stopped; put checkpoint.npz back, or "
+                              f"run it again in a new folder (--config {rundir.path / CONFIG})")
+        state = initial_state(cfg, world)
     rundir.truncate(state.generation)
     return state
 
