@@ -111,6 +111,21 @@ def assert_one_line_error(done, *words):
         assert word in line
 
 
+def test_an_existing_video_or_picture_is_kept_unless_force(forward, tmp_path):
+    npz = tmp_path / "c.npz"
+    np.savez(npz, genome=forward)
+    video, grid = tmp_path / "mine.mp4", tmp_path / "mine.png"
+    video.write_bytes(b"my video")
+    grid.write_bytes(b"my picture")
+    assert_one_line_error(run_script(npz, "--out", video, "--steps", "2"), f"--out {video}: exists", "--force")
+    assert_one_line_error(run_script(npz, "--grid-png", grid, "--trials", "1", "--steps", "2"),
+                          f"--grid-png {grid}: exists", "--force")
+    assert video.read_bytes() == b"my video" and grid.read_bytes() == b"my picture"
+    done = run_script(npz, "--out", video, "--steps", "2", "--size", "32x32", "--starts", "1", "--force")
+    assert done.returncode == 0, done.stderr
+    assert video.read_bytes() != b"my video"
+
+
 def test_script_renders_a_run_folder(forward, tmp_path):
     run = tmp_path / "run"
     run.mkdir()

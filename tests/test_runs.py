@@ -169,6 +169,20 @@ def test_evaluate_json_says_what_was_tested(reference, tmp_path):
     assert [a["arena"] for a in res["arenas"]] == ["paper.xml", "empty.xml"]
     assert res["arenas"][0]["fingerprint"] == of_run(world, cfg) != res["arenas"][1]["fingerprint"]
     assert res["arenas"][1]["arena_file"] == str(World("empty").arena_path)
+    # a --json or --png that exists is kept, the run refused in one line; --force replaces it
+    kept = (tmp_path / "one.json").read_text()
+    png = tmp_path / "g-empty.png"  # the second arena's picture of --png g.png
+    png.write_bytes(b"mine")
+    again = evaluate + [str(tmp_path / "one.json")]
+    assert "--json" in one_line_error(subprocess.run(again, capture_output=True, text=True, cwd=ROOT))
+    both = evaluate + [str(tmp_path / "new.json"), "--arena", "paper", "--arena", "empty",
+                       "--png", str(tmp_path / "g.png")]
+    refused = subprocess.run(both, capture_output=True, text=True, cwd=ROOT)
+    assert f"--png {png}: exists; pass --force" in one_line_error(refused)
+    assert (tmp_path / "one.json").read_text() == kept and png.read_bytes() == b"mine"
+    assert not (tmp_path / "new.json").exists() and not (tmp_path / "g-paper.png").exists(), "nothing written"
+    r = subprocess.run(again + ["--force"], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
 
 
 @OPTIMIZERS

@@ -25,6 +25,15 @@ def parser(command: str, doc: str | None) -> argparse.ArgumentParser:
     return argparse.ArgumentParser(prog=f"khepmj {command}", description=doc, formatter_class=HelpFormatter)
 
 
+def refuse_existing(outputs: list[tuple[str, object]], force: bool) -> None:
+    """The files a command is about to write, with the option that names each ([("--out", path)]; a path
+    None: not asked for): one that exists is refused in one line unless --force, before any work, so
+    that nothing there is replaced."""
+    for option, path in outputs:
+        if path is not None and os.path.lexists(path) and not force:
+            raise KhepmjError(f"{option} {path}: exists; pass --force to replace it")
+
+
 def run(main) -> None:
     """Call main(); a KhepmjError becomes `error: ...` on stderr and exit status 2."""
     try:

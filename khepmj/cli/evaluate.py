@@ -13,6 +13,7 @@ import json
 from pathlib import Path
 
 from khepmj.cli.common import parser as cli_parser
+from khepmj.cli.common import refuse_existing
 from khepmj.world.motion import ROBOT_MODEL_NAMES
 
 
@@ -32,6 +33,7 @@ def main(argv=None):
     p.add_argument("--backend", choices=["local", "ray"], default="local")
     p.add_argument("--ray-address")
     p.add_argument("--no-progress", action="store_true", help="no progress bar or lines on stderr")
+    p.add_argument("--force", action="store_true", help="replace an existing --json or --png")
     args = p.parse_args(argv)
 
     import numpy as np
@@ -55,6 +57,8 @@ def main(argv=None):
     ev = cfg.evaluation
     goal = ev.goal_radius_mm
     worlds = load_worlds(cfg.arenas or [cfg.arena], cfg.world.model)
+    pictures = [_png_name(args.png, worlds, w) for w in worlds] if args.png else []
+    refuse_existing([("--json", args.json)] + [("--png", png) for png in pictures], args.force)
     if args.lamps is not None or len(worlds) > 1:
         return _generalisation(args, loaded, worlds, cfg)
     world = worlds[0]
@@ -109,9 +113,7 @@ def _generalisation(args, loaded, worlds, cfg) -> int:
                                     progress=not args.no_progress)
             results.append({"arena": world.arena_path.name, **res})
             if args.png:
-                png = args.png if len(worlds) == 1 else args.png.with_name(
-                    f"{args.png.stem}-{world.arena_path.stem}.png")
-                _draw(png, world, res, goal)
+                _draw(_png_name(args.png, worlds, world), world, res, goal)
         tested = _tested(args, loaded.is_tree, worlds, cfg.evaluation, backend) if args.json else None
     finally:
         backend.close()
@@ -145,6 +147,11 @@ def _tested(args, tree: bool, worlds, ev, backend) -> dict:
             "evaluation": {"max_steps": int(max_steps), "goal_radius_mm": float(goal), "noise": bool(noise),
                            "occlusion": bool(occl)},
             **prov, "arenas": [{"arena_file": str(w.arena_path), "fingerprint": fp} for w, fp in zip(worlds, prints)]}
+
+
+def _png_name(png: Path, worlds, world) -> Path:
+    """--png as given for one arena; NAME-ARENA.png for each of several."""
+    return png if len(worlds) == 1 else png.with_name(f"{png.stem}-{world.arena_path.stem}.png")
 
 
 def _draw(path, world, res, goal_radius_mm) -> None:

@@ -15,6 +15,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+from khepmj.cli.common import refuse_existing
 from khepmj.errors import KhepmjError
 
 
@@ -46,8 +47,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--force", action="store_true", help="replace an existing --out")
     args = p.parse_args(argv)
     lamp = _point(args.lamp) if args.lamp is not None else None
-    if args.out.exists() and not args.force:
-        raise KhepmjError(f"--out {args.out}: exists; pass --force to replace it")
+    refuse_existing([("--out", args.out)], args.force)
     if not args.out.parent.is_dir():
         raise KhepmjError(f"--out {args.out}: no folder {args.out.parent}")
 

@@ -16,6 +16,7 @@ import argparse
 import numpy as np
 
 from khepmj.cli.common import parser as cli_parser
+from khepmj.cli.common import refuse_existing
 from khepmj.errors import KhepmjError
 from khepmj.evolution.loader import load_controller, test_config
 from khepmj.sim.from_config import evaluator_for
@@ -43,6 +44,7 @@ def parse_args(argv=None) -> argparse.Namespace:
     p.add_argument("--trials", type=int, default=10, help="trials per start point for --grid-png")
     p.add_argument("--seed", type=int, default=0, help="noise seed")
     p.add_argument("--no-progress", action="store_true", help="no progress bar or lines on stderr")
+    p.add_argument("--force", action="store_true", help="replace an existing --out or --grid-png")
     return p.parse_args(argv)
 
 
@@ -82,6 +84,7 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     if not args.out and not args.grid_png:
         raise KhepmjError("nothing to do: give --out FILE.mp4|FILE.gif and/or --grid-png FILE.png")
+    refuse_existing([("--out", args.out), ("--grid-png", args.grid_png)], args.force)
     loaded = load_controller(args.source)
     genome = loaded.controller
     cfg = test_config(loaded, [args.arena] if args.arena else None, args.model)
