@@ -29,3 +29,13 @@ def test_a_shim_runs_its_command():
     r = subprocess.run([sys.executable, str(ROOT / "scripts" / "coevolve.py"), "--help"], capture_output=True,
                        text=True, cwd=ROOT)
     assert r.returncode == 0 and r.stdout.startswith("usage: khepmj evolve"), r.stderr
+
+
+def test_every_command_answers_help():
+    """`khepmj COMMAND --help` for each command (bench's main once took no argv and failed here)."""
+    from khepmj.cli.main import COMMANDS
+
+    for name in COMMANDS:
+        r = subprocess.run([sys.executable, "-m", "khepmj", name, "--help"], capture_output=True, text=True,
+                           cwd=ROOT)
+        assert r.returncode == 0 and r.stdout.startswith(f"usage: khepmj {name}"), (name, r.stderr[-500:])

@@ -320,7 +320,7 @@ def vector_bench(args):
     return res
 
 
-def main():
+def main(argv=None):
     p = cli_parser("bench", __doc__)
     p.add_argument("--json", type=Path)
     p.add_argument("--arena", default=None)
@@ -335,7 +335,7 @@ def main():
     p.add_argument("--generations", type=int, nargs="+", metavar=("G", "METHOD"),
                    help="time G generations of each METHOD at the paper's sizes")
     p.add_argument("--vector", type=int, metavar="N", help="time the Gymnasium vector env of N robots instead")
-    args = p.parse_args()
+    args = p.parse_args(argv)
     if args.vector:
         res = vector_bench(args)
     elif args.generations:

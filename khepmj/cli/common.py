@@ -20,9 +20,17 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
         return text
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse's, but a mistake on the command line is one line and exit 2, like every other mistake
+    (argparse's own prints the whole usage first)."""
+
+    def error(self, message: str):
+        raise KhepmjError(f"{self.prog}: {message} (see {self.prog} --help)")
+
+
 def parser(command: str, doc: str | None) -> argparse.ArgumentParser:
     """A subcommand's parser: `khepmj COMMAND`, its module's docstring as the description."""
-    return argparse.ArgumentParser(prog=f"khepmj {command}", description=doc, formatter_class=HelpFormatter)
+    return Parser(prog=f"khepmj {command}", description=doc, formatter_class=HelpFormatter)
 
 
 def refuse_existing(outputs: list[tuple[str, object]], force: bool) -> None:

@@ -19,8 +19,8 @@ def parse(argv=None):
     p.add_argument("--config", type=Path, help="a config file instead of configs/methodN.yaml")
     p.add_argument("--arena", action="append", help="arena file (default: the config's, arena/paper.xml); "
                    "repeat it to evolve on several layouts (each pattern then picks one)")
-    p.add_argument("--generations", type=int)
-    p.add_argument("--seed", type=int)
+    p.add_argument("--generations", type=int, help="default: the config's (100 in configs/base.yaml)")
+    p.add_argument("--seed", type=int, help="default: the config's (0 in configs/base.yaml)")
     p.add_argument("--out", type=Path, help="run folder (default runs/method<N>-<timestamp>)")
     p.add_argument("--threads", type=int, help="cores to use (default all)")
     p.add_argument("--resume", type=Path, metavar="DIR", help="continue a run from its last generation")
@@ -28,7 +28,7 @@ def parse(argv=None):
                                     "demo: method 2 at the paper's sizes on the planar robot, with a video")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override any config key, e.g. --set robots.population=50 (repeatable)")
-    p.add_argument("--backend", choices=["local", "ray"])
+    p.add_argument("--backend", choices=["local", "ray"], help="default: the config's run.backend, local")
     p.add_argument("--ray-address", help="auto or HOST:PORT of a running Ray cluster")
     p.add_argument("--video", action="store_true", help="also write best.mp4 into the run folder")
     p.add_argument("--no-progress", action="store_true")

@@ -9,19 +9,14 @@ WORLD is a path, or the name of a file in the folder the environment variable
 KHEPMJ_KS_WORLDS names (e.g. KHEPMJ_KS_WORLDS=../shared/ks-worlds, then `lamp.world` or `lamp`).
 """
 
-import argparse
 import os
 import sys
 import tempfile
 from pathlib import Path
 
+from khepmj.cli.common import parser as cli_parser
 from khepmj.cli.common import refuse_existing
 from khepmj.errors import KhepmjError
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # one line and exit 2, like every other mistake
-        raise KhepmjError(f"{message} (see {self.prog} --help)")
 
 
 def _point(text: str) -> tuple[float, float]:
@@ -34,7 +29,7 @@ def _point(text: str) -> tuple[float, float]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = _Parser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = cli_parser("import-world", __doc__)
     p.add_argument("world", type=Path, help="the .world file: a path, or a name looked up in $KHEPMJ_KS_WORLDS "
                    "when no such path exists")
     p.add_argument("--out", type=Path, required=True, help="the arena file to write, e.g. arena/ks-lamp.xml")

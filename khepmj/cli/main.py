@@ -9,7 +9,7 @@ from khepmj.errors import KhepmjError
 
 # command -> (module under khepmj.cli, what it does); each module has main(argv) -> int
 COMMANDS = {
-    "evolve": ("evolve", "run one of the methods (the paper's 1-8, 9-10 beyond it) into a run folder"),
+    "evolve": ("evolve", "run one of the methods (the paper's 1-8, 9-12 beyond it) into a run folder"),
     "evaluate": ("evaluate", "success rate of a controller from the paper's 100 test start points"),
     "render": ("render", "off-screen video or grid picture of a controller driving"),
     "view": ("view", "watch a controller drive live in MuJoCo's viewer (needs a display)"),
