@@ -133,7 +133,6 @@ def _log_rows(path: Path) -> list[dict]:
     return rows
 
 
-@pytest.mark.skipif(not COEVOLVE.exists(), reason="scripts/coevolve.py not written yet")
 @pytest.mark.parametrize("method", [6, 11])  # 11: method 8's patterns with CMA-ES robots
 def test_coevolve_same_log_on_ray(tmp_path, method):
     logs = {}
@@ -150,8 +149,6 @@ def test_coevolve_same_log_on_ray(tmp_path, method):
 
 
 def test_coevolve_unreachable_address_exits_2(tmp_path):
-    if not COEVOLVE.exists():
-        pytest.skip("scripts/coevolve.py not written yet")
     cmd = [sys.executable, str(COEVOLVE), "--method", "6", "--preset", "quick", "--generations", "1",
            "--out", str(tmp_path / "x"), "--backend", "ray", "--ray-address", "127.0.0.1:1", *TINY]
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=120)

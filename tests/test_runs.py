@@ -219,7 +219,7 @@ def test_the_demo_preset_learns_at_a_reduced_size(tmp_path):
     assert float(rows[-1]["best_fitness"]) > float(rows[0]["best_fitness"])
     assert float(rows[-1]["reached_fraction"]) > 0
     assert (out / "best.mp4").stat().st_size > 0 and f"{out / 'best.mp4'}:" in r.stderr
-    assert "the paper's full-size run: python scripts/coevolve.py --method 2" in r.stderr
+    assert "the paper's full-size run: khepmj evolve --method 2" in r.stderr
 
 
 def test_a_log_with_a_hole_is_not_resumed(reference, tmp_path):

@@ -34,8 +34,13 @@ def test_a_shim_runs_its_command():
 def test_every_command_answers_help():
     """`khepmj COMMAND --help` for each command (bench's main once took no argv and failed here)."""
     from khepmj.cli.main import COMMANDS
+    from khepmj.config import PRESETS
 
     for name in COMMANDS:
         r = subprocess.run([sys.executable, "-m", "khepmj", name, "--help"], capture_output=True, text=True,
                            cwd=ROOT)
         assert r.returncode == 0 and r.stdout.startswith(f"usage: khepmj {name}"), (name, r.stderr[-500:])
+        if name in ("evolve", "study"):  # the accepted presets and methods, said where they are chosen
+            help_text = " ".join(r.stdout.split())
+            assert all(f"{preset}:" in help_text for preset in PRESETS), help_text
+            assert ("or 9-12 beyond it" if name == "evolve" else "1-12, e.g.") in help_text, help_text

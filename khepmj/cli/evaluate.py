@@ -4,7 +4,7 @@
 each from the 100 starts; --arena repeated tests several layouts (e.g. held out from evolution).
 The JSON then gives the rate per lamp, per arena and overall; --png draws each arena's test.
 
-SOURCE may also be a decision tree (tree.npz from scripts/explain.py): it runs in the
+SOURCE may also be a decision tree (tree.npz from khepmj explain): it runs in the
 evaluator's numpy loop, in the arena and robot model it was distilled in unless told.
 """
 

@@ -1,4 +1,5 @@
-"""Run one of the paper's eight methods (or 9-12 beyond it): python scripts/coevolve.py --method 5"""
+"""Run one of the paper's eight methods (or 9-12 beyond it): khepmj evolve --method 5 (in a checkout, also
+python scripts/coevolve.py --method 5)"""
 
 
 import json
@@ -8,7 +9,7 @@ from pathlib import Path
 
 from khepmj.cli.common import parser as cli_parser
 
-GRID_LAMPS = 5  # lamp positions of an any-goal run's grid.png (scripts/evaluate.py --lamps for more)
+GRID_LAMPS = 5  # lamp positions of an any-goal run's grid.png (khepmj evaluate --lamps for more)
 
 
 def parse(argv=None):
@@ -122,7 +123,7 @@ def main(argv=None):
         if name is not None and (rundir.path / name).exists():
             print(f"  {rundir.path / name}: {what}", file=sys.stderr)
     if args.preset is not None:
-        print(f"  the paper's full-size run: python scripts/coevolve.py --method {cfg.method}", file=sys.stderr)
+        print(f"  the paper's full-size run: khepmj evolve --method {cfg.method}", file=sys.stderr)
     return 0
 
 
@@ -160,7 +161,7 @@ def finish(cfg, worlds, rundir, state, video, plots, progress: bool = False):
                 on = f" on {Path(w.arena_path).stem}" if len(worlds) > 1 else ""
                 print(f"success rate of the best controller{on}: {res['success_rate']:.2f} "
                       f"({cfg.run.grid_trials} trials{f' x {lamps} lamps' if lamps else ''}; "
-                      "scripts/evaluate.py for the paper's 10)", file=sys.stderr)
+                      "khepmj evaluate for the paper's 10)", file=sys.stderr)
         if video:
             r = cfg.run
             render.write_video(state.best, world, rundir.path / "best.mp4", starts=r.video_starts,

@@ -1,7 +1,7 @@
 """Distil a run's evolved MLP into a readable decision tree over the 16 sensor readings.
 
-  python scripts/explain.py studies/paper/m2-s2                # smallest depth within 5 points of the MLP
-  python scripts/explain.py runs/NAME/best.npz --depth 4 --out explain/m2-d4
+  khepmj explain studies/paper/m2-s2                # smallest depth within 5 points of the MLP
+  khepmj explain runs/NAME/best.npz --depth 4 --out explain/m2-d4
 
 SOURCE is a run folder (best.npz, and config.yaml for the arena, robot model and evaluation)
 or a controller .npz (key 'genome'). Without --depth the depths 1, 2, ... --max-depth are

@@ -1,12 +1,12 @@
 """Videos and pictures of an evolved controller, rendered off-screen.
 
-  python scripts/render.py runs/NAME --out best.mp4            # 4 test starts, one after another
-  python scripts/render.py best.npz --out a.gif --starts 2 --size 320x320
-  python scripts/render.py runs/NAME --out a.mp4 --starts "250,700,0; 800,200,1.57"
-  python scripts/render.py runs/NAME --grid-png grid.png --trials 10
+  khepmj render runs/NAME --out best.mp4            # 4 test starts, one after another
+  khepmj render best.npz --out a.gif --starts 2 --size 320x320
+  khepmj render runs/NAME --out a.mp4 --starts "250,700,0; 800,200,1.57"
+  khepmj render runs/NAME --grid-png grid.png --trials 10
 
 SOURCE is a run folder (best.npz, and config.yaml for the arena and max_steps), an
-.npz file with the key `genome`, or a decision tree (tree.npz from scripts/explain.py: the
+.npz file with the key `genome`, or a decision tree (tree.npz from khepmj explain: the
 caption names the rule in force; arena and model are the tree's unless given). Headings
 are in radians (0 = +x, counter-clockwise).
 """

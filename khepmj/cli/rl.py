@@ -1,6 +1,6 @@
 """PPO (Stable-Baselines3) from random free starts, scored by the paper's test (100 starts x 10 trials, greedy).
 
-    python scripts/rl_baseline.py --out runs/ppo-mlp17-s0 --steps 5M --policy mlp17 --seed 0
+    khepmj rl --out runs/ppo-mlp17-s0 --steps 5M --policy mlp17 --seed 0
 
 Writes config.json, model.zip, curve.json (success rate against environment steps) and
 result.json into --out; run the same command again to resume a stopped run. Needs the [rl]

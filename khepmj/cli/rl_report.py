@@ -1,6 +1,6 @@
 """The RL comparison's report: PPO beside methods 2 and 8 at 5M and 20M environment steps (issue 19).
 
-    python scripts/rl_report.py studies/rl
+    khepmj rl-report studies/rl
 
 Reads the folder's finished PPO runs (ppo-*/result.json) and replayed evolution runs
 (m*-s*/steps.json), as research/rl_study.sh leaves them, and writes report.md, summary.csv and

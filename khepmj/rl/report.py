@@ -45,7 +45,7 @@ def rows(folder: Path) -> list[dict]:
         try:
             out += _rows_of(d)
         except (KeyError, TypeError, IndexError) as e:
-            raise KhepmjError(f"{d}: its JSON lacks {e} (not written by scripts/rl_baseline.py or "
+            raise KhepmjError(f"{d}: its JSON lacks {e} (not written by khepmj rl or "
                               "research/env_steps.py?)") from None
     return out
 
@@ -99,7 +99,7 @@ def _ppo_curves(folder: Path) -> dict:
             try:
                 out[d.name] = (m["policy"], _read(d / "result.json")["curve"])
             except (KeyError, TypeError) as e:
-                raise KhepmjError(f"{d}: its JSON lacks {e} (not written by scripts/rl_baseline.py?)") from None
+                raise KhepmjError(f"{d}: its JSON lacks {e} (not written by khepmj rl?)") from None
     return out
 
 
