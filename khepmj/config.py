@@ -360,6 +360,8 @@ def load(method: int | None = None, config_file: Path | None = None, overrides=(
             raise KhepmjError(f"--method {method} and --config {config_file} (method: {data['method']}) "
                               "disagree; give one of them, or a config file without a 'method' key")
         data = set_key(data, "method", method)
+    if preset is not None or overrides:
+        build(data, source)  # the file as written: a bad value there is named even where a flag replaces it
     if preset is not None:
         if preset not in PRESETS:
             raise KhepmjError(f"unknown preset '{preset}' (accepted: {', '.join(PRESETS)})")

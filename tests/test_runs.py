@@ -103,6 +103,10 @@ def test_bad_inputs(reference, tmp_path):
     assert f"config file {bad} line 2: malformed YAML" in one_line_error(_run(["--config", str(bad)]))
     bad.write_bytes(b"robots:\n  population: \xff\n")  # not UTF-8 text
     assert f"config file {bad}: cannot be read" in one_line_error(_run(["--config", str(bad)]))
+    bad.write_text("generations: abc\n")  # named even though the preset replaces it
+    assert f"{bad}: 'generations' must be an integer" in one_line_error(
+        _run(["--config", str(bad), "--preset", "quick", "--out", str(tmp_path / "z")]))
+    assert not (tmp_path / "z").exists()
     bad.write_text("- robots\n- seed")
     assert "must be a YAML mapping of keys to values, not a list" in one_line_error(_run(["--config", str(bad)]))
     no_lamp = tmp_path / "nolamp.xml"
