@@ -10,6 +10,7 @@ A table sits between two marker lines naming its kind and its study (studies, fo
     <!-- lead table: studies/paper -->      (the methods: runs, mean success and its interval)
     <!-- lead claims: studies/paper -->     (the paper's claims that have runs on both sides, judged)
     <!-- lead layouts: studies/paper studies/open studies/ks-lamp -->   (every claim on each layout)
+    <!-- lead cost: studies/paper studies/calibration/* -->   (cells and their wall time; * : a row for all)
     ...
     <!-- end of lead table -->
 `updated` replaces what is between them and leaves every other line of the page as it was.
@@ -17,6 +18,7 @@ A table sits between two marker lines naming its kind and its study (studies, fo
 
 import argparse
 import csv
+import json
 import re
 import sys
 from pathlib import Path
@@ -31,7 +33,7 @@ from khepmj.study.folder import load_definition, on_calibrated_layout  # noqa: E
 from khepmj.study.paper_results import NAMES, PAPER  # noqa: E402
 from khepmj.study.report import BEYOND, CLAIMS, holm_test  # noqa: E402
 
-BEGIN = re.compile(r"^<!-- lead (table|claims|layouts): (\S+(?: \S+)*) -->$")
+BEGIN = re.compile(r"^<!-- lead (table|claims|layouts|cost): (\S+(?: \S+)*) -->$")
 END = "<!-- end of lead table -->"
 # where the paper's number is no test of ours: the default layout was chosen for these two to land near it
 # (on any other layout, e.g. arena/open.xml, they are as much a test as the rest)
@@ -162,6 +164,34 @@ def layouts_table(root: Path, studies: list) -> list:
     return out
 
 
+def cost_table(root: Path, studies: list) -> list:
+    """What the studies cost: a row per study (a name with * : one row for every study it matches) with its
+    cells, the sum of their `wall_seconds` in summary.csv (every generation of every run, as timed on
+    whatever machine ran it) and of their success tests' `test_wall_seconds` (each cell's success.json),
+    and the total."""
+    out = ["| study | cells | evolution (h) | success tests (h) |", "|---|---|---|---|"]
+    totals = [0, 0.0, 0.0]
+    for name in studies:
+        folders = sorted(f for f in root.glob(name) if f.is_dir()) if "*" in name else [root / name]
+        sums = [0, 0.0, 0.0]
+        for folder in folders:
+            summary = folder / "summary.csv"
+            if not summary.is_file():
+                raise KhepmjError(f"lead cost: {summary} does not exist (run "
+                                  f"`python scripts/study.py --report {folder.relative_to(root)}` first)")
+            with open(summary, newline="") as f:
+                rows = list(csv.DictReader(f))
+            for r in rows:
+                success = folder / f"m{r['method']}-s{r['seed']}" / "success.json"
+                test = json.loads(success.read_text()).get("test_wall_seconds", 0.0) if success.is_file() else 0.0
+                sums = [sums[0] + 1, sums[1] + float(r["wall_seconds"]), sums[2] + test]
+        label = f"{name} ({len(folders)} studies)" if "*" in name else name
+        out.append(f"| {label} | {sums[0]} | {sums[1] / 3600:.1f} | {sums[2] / 3600:.1f} |")
+        totals = [t + v for t, v in zip(totals, sums)]
+    out.append(f"| all | {totals[0]} | {totals[1] / 3600:.1f} | {totals[2] / 3600:.1f} |")
+    return out
+
+
 def updated(page: Path, root: Path) -> str:
     """The text of `page` with every lead table written from `root`/<study>/methods.csv or claims.csv."""
     lines = page.read_text().split("\n")
@@ -176,8 +206,8 @@ def updated(page: Path, root: Path) -> str:
         kind, studies = begin[1], begin[2].split(" ")
         if end is None:
             raise KhepmjError(f"{page}: the lead {kind} of {begin[2]} has no '{END}' line after it")
-        if kind == "layouts":
-            out += layouts_table(root, studies)
+        if kind in ("layouts", "cost"):
+            out += (layouts_table if kind == "layouts" else cost_table)(root, studies)
             i = end
             continue
         if len(studies) > 1:

@@ -128,6 +128,26 @@ def test_the_layouts_table_sets_the_claims_side_by_side_and_names_the_robust_one
         rewrite(page, tmp_path)
 
 
+def test_the_cost_table_sums_the_cells_wall_times(tmp_path):
+    head = "method,seed,success_rate,wall_seconds\n"
+    for name, rows in (("studies/a", "1,0,0.5,3600\n1,1,0.5,1800\n"), ("studies/cal/x", "2,0,0.1,360\n"),
+                       ("studies/cal/y", "2,0,0.1,720\n2,1,0.2,0\n")):
+        (tmp_path / name).mkdir(parents=True)
+        (tmp_path / name / "summary.csv").write_text(head + rows)
+    (tmp_path / "studies/a/m1-s0").mkdir()
+    (tmp_path / "studies/a/m1-s0/success.json").write_text('{"success_rate": 0.5, "test_wall_seconds": 720}')
+    page = tmp_path / "page.md"
+    page.write_text(f"before\n<!-- lead cost: studies/a studies/cal/* -->\nstale\n{END}\nafter\n")
+    assert rewrite(page, tmp_path)
+    assert page.read_text() == ("before\n<!-- lead cost: studies/a studies/cal/* -->\n"
+                                "| study | cells | evolution (h) | success tests (h) |\n|---|---|---|---|\n"
+                                "| studies/a | 2 | 1.5 | 0.2 |\n| studies/cal/* (2 studies) | 3 | 0.3 | 0.0 |\n"
+                                f"| all | 5 | 1.8 | 0.2 |\n{END}\nafter\n")
+    page.write_text(f"<!-- lead cost: studies/none -->\n{END}\n")
+    with pytest.raises(KhepmjError, match="studies/none/summary.csv does not exist"):
+        rewrite(page, tmp_path)
+
+
 def test_a_broken_marker_or_a_missing_study_is_one_clear_error(tmp_path):
     _study(tmp_path, "")
     page = tmp_path / "page.md"
