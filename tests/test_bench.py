@@ -1,0 +1,22 @@
+"""`khepmj bench` runs end to end at a tiny size and writes its figures (what they are is the benchmark's
+business, docs/PERFORMANCE.md; here only that every rate is a positive number and the JSON says what ran)."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_the_evaluator_bench_writes_its_figures(tmp_path):
+    out = tmp_path / "bench.json"
+    r = subprocess.run([sys.executable, "-m", "khepmj", "bench", "--batch", "8", "--steps", "10", "--repeats", "1",
+                        "--models", "planar", "--no-before", "--threads", "1", "--json", str(out)],
+                       capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    res = json.loads(out.read_text())
+    assert res["model"] == "planar" and res["batch"] == 8 and res["steps_per_job"] == 10 and res["threads"] == 1
+    for key in ("closed_loop_control_steps_per_s", "open_loop_control_steps_per_s", "numpy_loop_control_steps_per_s"):
+        assert res[key] > 0, key
+    assert "closed_loop_control_steps_per_s" in r.stdout
