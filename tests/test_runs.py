@@ -223,7 +223,15 @@ def test_the_demo_preset_learns_at_a_reduced_size(tmp_path):
     assert float(rows[-1]["best_fitness"]) > float(rows[0]["best_fitness"])
     assert float(rows[-1]["reached_fraction"]) > 0
     assert (out / "best.mp4").stat().st_size > 0 and f"{out / 'best.mp4'}:" in r.stderr
-    assert "the paper's full-size run: khepmj evolve --method 2" in r.stderr
+    assert "on the wheeled robot the studies use: khepmj evolve --method 2" in r.stderr
+
+
+def test_a_quick_run_names_the_full_size_command(tmp_path):
+    r = _run(["--method", "1", "--preset", "quick", "--generations", "1", "--no-progress", "--set",
+              "robots.population=4", "--set", "evaluation.max_steps=50", "--set", "run.grid_png=false",
+              "--out", str(tmp_path / "q")])
+    assert r.returncode == 0, r.stderr
+    assert r.stderr.rstrip().endswith("the paper's full-size run: khepmj evolve --method 1"), r.stderr[-300:]
 
 
 def test_a_log_with_a_hole_is_not_resumed(reference, tmp_path):

@@ -122,7 +122,9 @@ def main(argv=None):
     for name, what in look:
         if name is not None and (rundir.path / name).exists():
             print(f"  {rundir.path / name}: {what}", file=sys.stderr)
-    if args.preset is not None:
+    if args.preset == "demo":  # already the paper's sizes: what differs from the studies is the robot
+        print(f"  on the wheeled robot the studies use: khepmj evolve --method {cfg.method}", file=sys.stderr)
+    elif args.preset is not None:
         print(f"  the paper's full-size run: khepmj evolve --method {cfg.method}", file=sys.stderr)
     return 0
 
