@@ -6,6 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from cli import one_line_error
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -20,3 +22,15 @@ def test_the_evaluator_bench_writes_its_figures(tmp_path):
     for key in ("closed_loop_control_steps_per_s", "open_loop_control_steps_per_s", "numpy_loop_control_steps_per_s"):
         assert res[key] > 0, key
     assert "closed_loop_control_steps_per_s" in r.stdout
+
+
+def test_an_existing_json_is_kept_unless_forced(tmp_path):
+    out = tmp_path / "bench.json"
+    out.write_text("{}\n")
+    args = [sys.executable, "-m", "khepmj", "bench", "--batch", "4", "--steps", "5", "--repeats", "1", "--models",
+            "planar", "--no-before", "--threads", "1", "--json", str(out)]
+    r = subprocess.run(args, capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert f"--json {out}: exists; pass --force" in one_line_error(r) and r.stdout == ""
+    assert out.read_text() == "{}\n"
+    r = subprocess.run(args + ["--force"], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert r.returncode == 0 and json.loads(out.read_text())["batch"] == 4, r.stderr[-1000:]

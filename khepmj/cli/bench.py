@@ -1,8 +1,8 @@
 """Throughput of the evaluator against MuJoCo's own limit, and whole generations at the paper's sizes.
 
-    python scripts/bench.py --json bench.json            # evaluator, both robot models: closed vs open loop
-    python scripts/bench.py --generations 5 8 --json g.json   # time generations of methods 5 and 8
-    python scripts/bench.py --vector 256 --json v.json       # the Gymnasium vector env against the numpy loop
+    khepmj bench --json bench.json              # evaluator, both robot models: closed vs open loop
+    khepmj bench --generations 5 8 --json g.json   # time generations of methods 5 and 8
+    khepmj bench --vector 256 --json v.json        # the Gymnasium vector env against the numpy loop
 """
 
 
@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from khepmj.cli.common import parser as cli_parser
+from khepmj.cli.common import refuse_existing
 from khepmj.world.motion import ROBOT_MODEL_NAMES
 
 
@@ -322,7 +323,8 @@ def vector_bench(args):
 
 def main(argv=None):
     p = cli_parser("bench", __doc__)
-    p.add_argument("--json", type=Path)
+    p.add_argument("--json", type=Path, help="also write the figures here (an existing file: only with --force)")
+    p.add_argument("--force", action="store_true", help="replace an existing --json")
     p.add_argument("--arena", default=None)
     p.add_argument("--batch", type=int, default=600)
     p.add_argument("--steps", type=int, default=300, help="control steps per job")
@@ -336,6 +338,7 @@ def main(argv=None):
                    help="time G generations of each METHOD at the paper's sizes")
     p.add_argument("--vector", type=int, metavar="N", help="time the Gymnasium vector env of N robots instead")
     args = p.parse_args(argv)
+    refuse_existing([("--json", args.json)], args.force)  # before minutes of timing, not after
     if args.vector:
         res = vector_bench(args)
     elif args.generations:
