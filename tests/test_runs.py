@@ -94,6 +94,10 @@ def test_killed_and_resumed_run_matches(ref, args, request, tmp_path):
 
 def test_bad_inputs(reference, tmp_path):
     assert "unknown method 13" in one_line_error(_run(["--method", "13"]))
+    # argparse's own mistakes too: one line, not the usage first
+    assert "argument --method: invalid int value: 'x' (see khepmj evolve --help)" in one_line_error(
+        _run(["--method", "x"]))
+    assert "unrecognized arguments: --bogus" in one_line_error(_run(["--bogus"]))
     assert "did you mean 'robots.population'" in one_line_error(_run(["--set", "robots.populaton=5"]))
     assert "out of range" in one_line_error(_run(["--set", "robots.population=0"]))
     assert "out of range" in one_line_error(_run(["--set", "robots.crossover_rate=1.5"]))
