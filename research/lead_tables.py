@@ -18,10 +18,11 @@ A table sits between two marker lines naming its kind and its study (studies, fo
 
 import argparse
 import csv
-import json
 import re
 import sys
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # run as a script, research/ is first on the path, not the checkout
@@ -29,7 +30,7 @@ if str(ROOT) not in sys.path:  # run as a script, research/ is first on the path
 
 from khepmj.cli.common import run  # noqa: E402  (first: it quietens the headless GLFW warning)
 from khepmj.errors import KhepmjError  # noqa: E402
-from khepmj.study.folder import load_definition, on_calibrated_layout  # noqa: E402
+from khepmj.study.folder import cell_name, load_definition, on_calibrated_layout, read_json  # noqa: E402
 from khepmj.study.paper_results import NAMES, PAPER  # noqa: E402
 from khepmj.study.report import BEYOND, CLAIMS, holm_test  # noqa: E402
 
@@ -170,25 +171,24 @@ def cost_table(root: Path, studies: list) -> list:
     whatever machine ran it) and of their success tests' `test_wall_seconds` (each cell's success.json),
     and the total."""
     out = ["| study | cells | evolution (h) | success tests (h) |", "|---|---|---|---|"]
-    totals = [0, 0.0, 0.0]
+    totals = np.zeros(3)
     for name in studies:
         folders = sorted(f for f in root.glob(name) if f.is_dir()) if "*" in name else [root / name]
-        sums = [0, 0.0, 0.0]
+        sums = np.zeros(3)  # cells, seconds of evolution, seconds of success tests
         for folder in folders:
             summary = folder / "summary.csv"
             if not summary.is_file():
                 raise KhepmjError(f"lead cost: {summary} does not exist (run "
                                   f"`python scripts/study.py --report {folder.relative_to(root)}` first)")
             with open(summary, newline="") as f:
-                rows = list(csv.DictReader(f))
-            for r in rows:
-                success = folder / f"m{r['method']}-s{r['seed']}" / "success.json"
-                test = json.loads(success.read_text()).get("test_wall_seconds", 0.0) if success.is_file() else 0.0
-                sums = [sums[0] + 1, sums[1] + float(r["wall_seconds"]), sums[2] + test]
+                for r in csv.DictReader(f):
+                    success = folder / cell_name(r["method"], r["seed"]) / "success.json"
+                    test = read_json(success).get("test_wall_seconds", 0.0) if success.is_file() else 0.0
+                    sums += (1, float(r["wall_seconds"]), test)
         label = f"{name} ({len(folders)} studies)" if "*" in name else name
-        out.append(f"| {label} | {sums[0]} | {sums[1] / 3600:.1f} | {sums[2] / 3600:.1f} |")
-        totals = [t + v for t, v in zip(totals, sums)]
-    out.append(f"| all | {totals[0]} | {totals[1] / 3600:.1f} | {totals[2] / 3600:.1f} |")
+        out.append(f"| {label} | {sums[0]:.0f} | {sums[1] / 3600:.1f} | {sums[2] / 3600:.1f} |")
+        totals += sums
+    out.append(f"| all | {totals[0]:.0f} | {totals[1] / 3600:.1f} | {totals[2] / 3600:.1f} |")
     return out
 
 
