@@ -18,6 +18,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from khepmj.cli.common import json_output, refuse_existing, run
+
 ROOT = Path(__file__).resolve().parent.parent
 
 # runs inside the revision's tree: one timing of its BatchSimulator, printed as JSON
@@ -66,8 +68,9 @@ def main() -> int:
     p.add_argument("--steps", type=int, default=300)
     p.add_argument("--rounds", type=int, default=5)
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
-    p.add_argument("--json", type=Path)
+    json_output(p)
     args = p.parse_args()
+    refuse_existing([("--json", args.json)], args.force)  # before the work, not after
     with tempfile.TemporaryDirectory() as tmp:
         trees = {rev: export(rev, Path(tmp)) for rev in args.revisions}
         trees["working tree"] = ROOT
@@ -94,4 +97,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run(main)

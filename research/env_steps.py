@@ -20,7 +20,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli.common import run  # noqa: E402
+from khepmj.cli.common import json_output, refuse_existing, run  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 from khepmj.world.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
@@ -33,8 +33,9 @@ def main(argv=None):
     p.add_argument("--threads", type=int)
     p.add_argument("--model", choices=ROBOT_MODEL_NAMES, help="robot model (default: the config's world.model)")
     p.add_argument("--generations", type=int, help="replay this many (default: the config's, or until the marks)")
-    p.add_argument("--json", type=Path)
+    json_output(p)
     args = p.parse_args(argv)
+    refuse_existing([("--json", args.json)], args.force)  # before the work, not after
 
     from khepmj import config
     from khepmj.backends.local import LocalBackend

@@ -35,7 +35,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli.common import run  # noqa: E402
+from khepmj.cli.common import json_output, refuse_existing, run  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 
 MODELS = ("wheeled", "planar")  # the two compared unless --models names others
@@ -149,12 +149,13 @@ def main(argv=None) -> int:
     p.add_argument("--preset", help="a config preset (e.g. quick)")
     p.add_argument("--trials", type=int, default=2, help="trials per test start point (paper: 10)")
     p.add_argument("--threads", type=int)
-    p.add_argument("--json", type=Path)
+    json_output(p)
     p.add_argument("--models", nargs="+", default=list(MODELS), metavar="MODEL",
                    help="the two robot models compared (default: wheeled planar)")
     p.add_argument("--studies", type=Path, nargs="+", metavar="DIR",
                    help="test the best controllers of these studies' finished cells instead of evolving")
     args = p.parse_args(argv)
+    refuse_existing([("--json", args.json)], args.force)  # before the work, not after
     models = model_pair(args.models)
     rows = []
     print(f"{'method':>6} {'seed':>4} {'trained on':>10} {'train s':>8} "

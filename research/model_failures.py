@@ -49,7 +49,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
 
-from khepmj.cli.common import run, settings  # noqa: E402
+from khepmj.cli.common import json_output, refuse_existing, run, settings  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 from khepmj.world.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
@@ -106,8 +106,9 @@ def parse(argv=None):
                         + ", ".join(VARIANTS) + ")")
     p.add_argument("--trials", type=int, default=3,
                    help="trials from each start point of the stuck measurement, with noise (default 3)")
-    p.add_argument("--json", type=Path, help="write the figures to this file")
+    json_output(p, "write the figures to this file")
     args = p.parse_args(argv)
+    refuse_existing([("--json", args.json)], args.force)  # before the work, not after
     if args.study is None and not args.variant:
         raise KhepmjError("give a study folder, --variant, or both")
     args.variant = [settings(text, VARIANTS, flags=("motor_reaction",)) for text in args.variant]

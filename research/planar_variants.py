@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import numpy as np  # noqa: E402
 from model_failures import action_ctrl, best_controllers, place  # noqa: E402  # research/model_failures.py, beside this one
 
-from khepmj.cli.common import run, settings  # noqa: E402
+from khepmj.cli.common import json_output, refuse_existing, run, settings  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 
 INF = float("inf")
@@ -56,8 +56,9 @@ def parse(argv=None):
     p.add_argument("--trials", type=int, default=10, help="trials from each start point (default 10)")
     p.add_argument("--variant", action="append", default=[], metavar="KEY=VALUE[,KEY=VALUE]",
                    help="a planar base with these settings changed (repeatable; keys: " + ", ".join(SETTINGS) + ")")
-    p.add_argument("--json", type=Path, help="write the figures to this file")
+    json_output(p, "write the figures to this file")
     args = p.parse_args(argv)
+    refuse_existing([("--json", args.json)], args.force)  # before the work, not after
     args.variant = [settings(text, SETTINGS, FLAGS) for text in args.variant]
     if args.trials < 1:
         raise KhepmjError(f"--trials {args.trials}: give 1 or more")

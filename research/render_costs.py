@@ -16,7 +16,6 @@ import json
 import os
 import sys
 import time
-from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -40,8 +39,9 @@ def _renderer(model: mujoco.MjModel, size: int, samples: int) -> mujoco.Renderer
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--frames", type=int, default=20)
-    p.add_argument("--json", type=Path, help="also write the figures here")
+    cli.json_output(p, "also write the figures here")
     args = p.parse_args()
+    cli.refuse_existing([("--json", args.json)], args.force)  # before the work, not after
     backend = gl.choose()
     world = World("paper")
     view = render.TopDownView(world, (480, 480), patch=False)  # its data and top-down camera

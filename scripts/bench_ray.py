@@ -8,7 +8,6 @@ Both backends get the same genomes and jobs, repeats interleaved, and must retur
 Outcomes bit for bit. Throughput is control steps actually run per second of wall time.
 """
 
-import argparse
 import json
 import os
 import platform
@@ -17,7 +16,7 @@ import sys
 import time
 from pathlib import Path
 
-from khepmj.cli.common import run
+from khepmj.cli import common as cli
 
 
 def workload(world, n_jobs: int, n_genomes: int, seed: int):
@@ -60,7 +59,7 @@ def small_batch_rate(world, genomes, jobs, batch: int, steps: int) -> float:
 
 
 def main() -> int:
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = cli.Parser(description=__doc__, formatter_class=cli.HelpFormatter)
     p.add_argument("--arena", default="paper")
     p.add_argument("--jobs", type=int, default=660, help="jobs per generation (660: methods 6-8)")
     p.add_argument("--genomes", type=int, default=100)
@@ -73,8 +72,9 @@ def main() -> int:
     p.add_argument("--chunk-sizes", type=int, nargs="*", default=[16, 47],
                    help="also time one thread on batches this small (6000 jobs on 128 actors: 47, 16)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--json", type=Path, help="write the figures here")
+    cli.json_output(p, "write the figures here")
     args = p.parse_args()
+    cli.refuse_existing([("--json", args.json)], args.force)  # before Ray starts, not after the timing
 
     import mujoco
     import numpy as np
@@ -154,4 +154,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    run(main)
+    cli.run(main)

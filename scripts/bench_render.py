@@ -14,7 +14,6 @@ overlay's own painting; and the whole write_video pipeline per frame, geoms and 
 simulation, the view's set-up (the still included) and H.264 included.
 """
 
-import argparse
 import datetime
 import json
 import os
@@ -37,11 +36,12 @@ def _ms(fn, *args) -> float:
 
 
 def main() -> int:
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = cli.Parser(description=__doc__, formatter_class=cli.HelpFormatter)
     p.add_argument("--frames", type=int, default=50)
     p.add_argument("--sizes", nargs="+", default=["480x480", "320x240"])
-    p.add_argument("--json", type=Path, help="also write the figures here")
+    cli.json_output(p)
     args = p.parse_args()
+    cli.refuse_existing([("--json", args.json)], args.force)  # before minutes of timing, not after
     backend = gl.choose()
     world = World("paper")
     t = np.linspace(0.0, 1.0, 2001)

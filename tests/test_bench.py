@@ -34,3 +34,17 @@ def test_an_existing_json_is_kept_unless_forced(tmp_path):
     assert out.read_text() == "{}\n"
     r = subprocess.run(args + ["--force"], capture_output=True, text=True, cwd=ROOT, timeout=300)
     assert r.returncode == 0 and json.loads(out.read_text())["batch"] == 4, r.stderr[-1000:]
+
+
+def test_the_checkout_benchmarks_keep_an_existing_json(tmp_path):
+    # the render and Ray benchmarks run minutes before they write: the refusal comes first, in one line
+    out = tmp_path / "figures.json"
+    out.write_text("{}\n")
+    for script in ("scripts/bench_render.py", "scripts/bench_ray.py"):
+        r = subprocess.run([sys.executable, script, "--json", str(out)], capture_output=True, text=True, cwd=ROOT,
+                           timeout=300)
+        assert f"--json {out}: exists; pass --force" in one_line_error(r) and r.stdout == "", script
+        assert out.read_text() == "{}\n", script
+        r = subprocess.run([sys.executable, script, "--frames", "x"], capture_output=True, text=True, cwd=ROOT,
+                           timeout=300)
+        assert "--frames" in one_line_error(r), script  # a bad value (render) or an unknown option (Ray)

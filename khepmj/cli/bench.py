@@ -10,12 +10,11 @@ import json
 import platform
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
+from khepmj.cli.common import json_output, refuse_existing
 from khepmj.cli.common import parser as cli_parser
-from khepmj.cli.common import refuse_existing
 from khepmj.world.motion import ROBOT_MODEL_NAMES
 
 
@@ -323,8 +322,7 @@ def vector_bench(args):
 
 def main(argv=None):
     p = cli_parser("bench", __doc__)
-    p.add_argument("--json", type=Path, help="also write the figures here (an existing file: only with --force)")
-    p.add_argument("--force", action="store_true", help="replace an existing --json")
+    json_output(p)
     p.add_argument("--arena", default=None)
     p.add_argument("--batch", type=int, default=600)
     p.add_argument("--steps", type=int, default=300, help="control steps per job")

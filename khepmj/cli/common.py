@@ -3,6 +3,7 @@
 import argparse
 import os
 import sys
+from pathlib import Path
 
 from khepmj.errors import KhepmjError
 
@@ -40,6 +41,12 @@ def refuse_existing(outputs: list[tuple[str, object]], force: bool) -> None:
     for option, path in outputs:
         if path is not None and os.path.lexists(path) and not force:
             raise KhepmjError(f"{option} {path}: exists; pass --force to replace it")
+
+
+def json_output(p: argparse.ArgumentParser, what: str = "also write the figures here") -> None:
+    """A benchmark's --json FILE and the --force that alone lets it replace one (refuse_existing)."""
+    p.add_argument("--json", type=Path, help=f"{what} (an existing file: only with --force)")
+    p.add_argument("--force", action="store_true", help="replace an existing --json")
 
 
 def run(main) -> None:
