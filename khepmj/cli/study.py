@@ -29,7 +29,7 @@ def parse(argv=None):
     p.add_argument("--threads", type=int, help="cores to use (default all)")
     p.add_argument("--backend", choices=["local", "ray"], help="default: the config's run.backend, local")
     p.add_argument("--ray-address", help="auto or HOST:PORT of a running Ray cluster")
-    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar or lines on stderr")
     return p.parse_args(argv)
 
 
