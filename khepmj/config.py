@@ -6,6 +6,7 @@ the base's. `--set a.b=value` overrides parse `value` as YAML.
 
 import dataclasses
 import difflib
+import math
 import types
 import typing
 from dataclasses import dataclass, field
@@ -13,8 +14,8 @@ from pathlib import Path
 
 import yaml
 
+from khepmj import files
 from khepmj.errors import KhepmjError
-from khepmj.files import read_yaml
 from khepmj.resources import CONFIG_DIR
 from khepmj.world import motion
 
@@ -173,17 +174,59 @@ def flatten(d: dict, prefix: str = "") -> dict:
     return out
 
 
-def load_file(path: Path) -> tuple[dict, list]:
+class _Duplicate(Exception):
+    def __init__(self, key, line, first):
+        self.key, self.line, self.first = key, line, first
+
+
+class UniqueKeyLoader(yaml.SafeLoader):
+    """yaml's SafeLoader, but a key given twice in one mapping is refused: plain YAML keeps the last
+    silently, so `method: 5` and a later `method: 6` would run method 6 unnoticed."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            if not isinstance(key_node, yaml.ScalarNode) or key_node.tag == "tag:yaml.org,2002:merge":
+                continue  # `<<: *anchor` merges may be overridden: that is what they are for
+            key = self.construct_object(key_node)
+            line = key_node.start_mark.line + 1
+            if key in seen:
+                raise _Duplicate(key, line, seen[key])
+            seen[key] = line
+        return super().construct_mapping(node, deep)
+
+
+def read_yaml(path, what: str | None = None) -> dict:
+    """files.read_yaml (which names an unreadable, malformed or non-mapping file), with no key given twice."""
+    data = files.read_yaml(path, what)
+    if data:
+        name = f"{what} {path}" if what else str(path)
+        try:
+            yaml.load(Path(path).read_text(encoding="utf-8"), UniqueKeyLoader)  # noqa: S506 (a SafeLoader)
+        except _Duplicate as d:
+            raise KhepmjError(f"{name} line {d.line}: key {d.key!r} given twice (first at line {d.first}); "
+                              "give it once") from None
+    return data
+
+
+def load_file(path: Path, chain: tuple = ()) -> tuple[dict, list]:
     """The merged raw mapping of a file and its `base:` chain, and the files read."""
     path = Path(path)
     data = read_yaml(path, "config file")
-    files = [path]
     base = data.pop("base", None)
-    if base is not None:
-        parent, parent_files = load_file((path.parent / base).resolve())
-        data = merge(parent, data)
-        files = parent_files + files
-    return data, files
+    if base is None:
+        return data, [path]
+    if not isinstance(base, str) or not base.strip():
+        raise KhepmjError(f"config file {path}: 'base' must be a file name (a config file relative to this one), "
+                          f"got {base!r}")
+    chain = chain + (path.resolve(),)
+    parent_path = (path.parent / base).resolve()
+    if parent_path in chain:
+        cycle = " -> ".join(str(p) for p in chain[chain.index(parent_path):] + (parent_path,))
+        raise KhepmjError(f"config file {path}: 'base: {base}' makes a cycle ({cycle}); a base chain must end in "
+                          "a file without 'base'")
+    parent, parent_files = load_file(parent_path, chain)
+    return merge(parent, data), parent_files + [path]
 
 
 def merge(base: dict, over: dict) -> dict:
@@ -194,7 +237,7 @@ def merge(base: dict, over: dict) -> dict:
 
 
 def method_file(method: int) -> Path:
-    if method not in METHODS:
+    if method not in METHODS or isinstance(method, bool):
         raise KhepmjError(f"unknown method {method} (accepted: 1 to {max(METHODS)}: the paper's section 5, and "
                           f"9-{max(METHODS)} beyond it, docs/MODEL.md)")
     return CONFIG_DIR / f"method{method}.yaml"
@@ -222,9 +265,29 @@ def set_key(data: dict, dotted: str, value) -> dict:
 
 def build(data: dict, source: str) -> Config:
     """A validated Config from a raw mapping; `source` names where it came from."""
+    check_finite(data, source)
     cfg = _build(Config, data, source, "")
     check_combinations(cfg, source)
     return cfg
+
+
+def check_finite(value, source: str, name: str = "") -> None:
+    """Refuse .nan and .inf anywhere (nested lists too): every range check passes NaN, and an infinite
+    rate or sigma fails deep inside a generation, after the run folder is made."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            check_finite(v, source, f"{name}.{k}" if name else str(k))
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            check_finite(v, source, f"{name}[{i}]")
+    elif isinstance(value, float) and not math.isfinite(value):
+        raise KhepmjError(f"{source}: '{name}' = {value!r} is not a finite number (.nan and .inf are refused)")
+
+
+def check_value(flag: str, key: str, value) -> None:
+    """A command-line flag's value checked as config key `key` would be, and refused naming the flag
+    (`--threads 0: ...`) rather than the config file it is applied to."""
+    _build(Config, set_key({}, key, value), f"{flag} {value}", "")
 
 
 def check_combinations(cfg: Config, source: str) -> None:
@@ -236,6 +299,13 @@ def check_combinations(cfg: Config, source: str) -> None:
         raise KhepmjError(f"{source}: 'coevolution.inter_generation: true' needs 'robots.elitism: true' (without "
                           "it no robot outlives a generation and the record is the current generation's alone)")
     co = cfg.coevolution
+    # the modified scheme's top k of each population judge the other: k past a population's size would
+    # be clamped to all of it, quietly the standard scheme's step
+    sizes = {"robots.population": cfg.robots.size(), "patterns.population": cfg.patterns.population}
+    for key, n in sizes.items():
+        if co.scheme == "modified" and co.top_k > n:
+            raise KhepmjError(f"{source}: 'coevolution.top_k' = {co.top_k} is larger than the {n} of {key} "
+                              f"it selects from (accepted: 1 to {min(sizes.values())})")
     if co.pattern_sharing == "competitive" and not co.sharing:
         raise KhepmjError(f"{source}: 'coevolution.pattern_sharing: competitive' needs 'coevolution.sharing: true' "
                           "(without sharing there is nothing to share)")
@@ -352,11 +422,12 @@ def _start(value, source, name):
 def load(method: int | None = None, config_file: Path | None = None, overrides=(),
          preset: str | None = None) -> tuple[Config, dict]:
     """The Config for a method (configs/methodN.yaml) or a file, with a preset and overrides."""
-    path = Path(config_file) if config_file else method_file(method or 5)
-    data, files = load_file(path)
+    path = Path(config_file) if config_file is not None else method_file(5 if method is None else method)
+    data, _ = load_file(path)
     source = str(path)
     if method is not None:
-        if config_file and data.get("method") not in (None, method):
+        method_file(method)  # an unknown method named as such, not as the file's 'method' key
+        if config_file is not None and data.get("method") not in (None, method):
             raise KhepmjError(f"--method {method} and --config {config_file} (method: {data['method']}) "
                               "disagree; give one of them, or a config file without a 'method' key")
         data = set_key(data, "method", method)
