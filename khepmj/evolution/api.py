@@ -8,6 +8,7 @@ does), `load_run` reads a run folder back, `success_rate` gives the paper's 100-
 """
 
 from collections.abc import Callable, Sequence
+from contextlib import nullcontext
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -18,7 +19,7 @@ from khepmj.backends.local import make_backend
 from khepmj.errors import KhepmjError
 from khepmj.evolution.coevolution import LOG_COLUMNS, Evolution, State, initial_state
 from khepmj.evolution.loader import Loaded, load_controller, test_config
-from khepmj.evolution.runs import RunDir, open_state
+from khepmj.evolution.runs import RunDir, new_run
 from khepmj.sim.from_config import settings_for
 from khepmj.sim.layouts import load_worlds
 from khepmj.sim.protocol import lamp_success_rate
@@ -98,14 +99,14 @@ def evolve(method: int, arena: str | Path = "paper", *, generations: int | None 
     cfg, _ = config_module.load(method, None, sets, preset)
     record_arenas(cfg)
     worlds = worlds_for(cfg)
-    rundir = RunDir.create(out, cfg.to_dict()) if out is not None else None
-    state = open_state(rundir, cfg, worlds) if rundir is not None else initial_state(cfg, worlds)
-    backend = backend_for(cfg, worlds)
+    state = initial_state(cfg, worlds)  # before a folder is made: a bad start point or genome leaves none behind
     log: list[dict] = []
-    try:
-        state = run_generations(cfg, worlds, state, backend.evaluate, rundir, on_generation, log)
-    finally:
-        backend.close()
+    with new_run(out, cfg.to_dict()) if out is not None else nullcontext() as rundir:
+        backend = backend_for(cfg, worlds)
+        try:
+            state = run_generations(cfg, worlds, state, backend.evaluate, rundir, on_generation, log)
+        finally:
+            backend.close()
     return Run(cfg, log, state.best, float(state.best_fitness), rundir.path if rundir else None, state)
 
 

@@ -9,12 +9,14 @@ khepmj.files, so one damaged by other means (a disk filled, a copy cut) is refus
 import csv
 import io
 import os
+from contextlib import contextmanager
 from datetime import datetime
 from pathlib import Path
 
 import numpy as np
 import yaml
 
+from khepmj import config as config_module
 from khepmj import files
 from khepmj.errors import KhepmjError
 from khepmj.evolution.coevolution import LOG_COLUMNS, Generation, State, initial_state
@@ -71,15 +73,20 @@ class RunDir:
     def create(cls, path, config: dict) -> "RunDir":
         """A new run folder; refuses one that already holds anything."""
         path = Path(path)
-        if path.exists() and (not path.is_dir() or any(path.iterdir())):
+        if path.exists() and not path.is_dir():
+            raise KhepmjError(f"--out {path}: is a file, not a run folder; choose a new or empty folder")
+        if path.exists() and any(path.iterdir()):
             raise KhepmjError(f"--out {path} already exists and is not empty: choose another folder, "
                               f"or continue it with --resume {path}")
-        path.mkdir(parents=True, exist_ok=True)
-        run = cls(path)
-        atomic_write(path / CONFIG, yaml.safe_dump(config, sort_keys=False).encode())
-        atomic_write(path / LOG, (",".join(LOG_COLUMNS) + "\n").encode())
-        atomic_write(path / PATTERNS, (",".join(pattern_columns(config)) + "\n").encode())
-        return run
+        try:
+            path.mkdir(parents=True, exist_ok=True)
+            atomic_write(path / CONFIG, yaml.safe_dump(config, sort_keys=False).encode())
+            atomic_write(path / LOG, (",".join(LOG_COLUMNS) + "\n").encode())
+            atomic_write(path / PATTERNS, (",".join(pattern_columns(config)) + "\n").encode())
+        except OSError as exc:  # a parent that is a file, a read-only or virtual file system
+            raise KhepmjError(f"--out {path}: cannot be made or written ({exc.strerror or exc}); choose a folder "
+                              "that can be") from None
+        return cls(path)
 
     @classmethod
     def open(cls, path) -> "RunDir":
@@ -91,12 +98,26 @@ class RunDir:
     def config(self, whole: bool = False) -> dict:
         """config.yaml as a dict; whole: it must hold every section RunDir.create writes (to resume a run;
         a hand-made folder for evaluate or render may hold only some)."""
-        data = files.read_yaml(self.path / CONFIG)
+        data = config_module.read_yaml(self.path / CONFIG)
         missing = [k for k in CONFIG_SECTIONS if k not in data] if whole else []
         if missing:
             raise KhepmjError(f"{self.path / CONFIG}: has no {', '.join(missing)} (every run's config.yaml holds "
                               f"{', '.join(CONFIG_SECTIONS)}): {files.CUT}")
         return data
+
+    def discard_unstarted(self, made: bool) -> None:
+        """Remove the files create() wrote, and the folder if `made` (it did not exist before), when no
+        generation was saved and nothing else is there; otherwise leave everything as it is."""
+        mine = {CONFIG, LOG, PATTERNS}
+        try:
+            if {p.name for p in self.path.iterdir()} - mine or self.log():
+                return
+            for name in mine:
+                (self.path / name).unlink(missing_ok=True)
+            if made:
+                self.path.rmdir()
+        except (OSError, KhepmjError):
+            pass  # left as it is: the error that brought us here is the one to report
 
     def save(self, state: State, gen: Generation) -> None:
         """After a generation: log row, patterns, best controller, then the checkpoint."""
@@ -172,6 +193,21 @@ class RunDir:
         if "genome" not in arrays:
             raise KhepmjError(f"{path}: has no 'genome' array (keys: {', '.join(arrays) or 'none'}; {files.CUT})")
         return arrays["genome"]
+
+
+@contextmanager
+def new_run(path, config: dict):
+    """RunDir.create for a run about to start: if what runs inside fails before its first generation is
+    saved, the folder is taken back (RunDir.discard_unstarted), so that the command, corrected, runs again
+    rather than finding its --out taken; a folder that was there before is never removed."""
+    path = Path(path)
+    made = not path.exists()
+    rundir = RunDir.create(path, config)
+    try:
+        yield rundir
+    except BaseException:
+        rundir.discard_unstarted(made)
+        raise
 
 
 def open_state(rundir: RunDir, cfg, world) -> State:
