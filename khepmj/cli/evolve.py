@@ -26,7 +26,8 @@ def parse(argv=None):
     p.add_argument("--threads", type=int, help="cores to use (default all)")
     p.add_argument("--resume", type=Path, metavar="DIR", help="continue a run from its last generation")
     p.add_argument("--preset", help="quick: 8 generations, 30 robots, 8 patterns, 400 steps; "
-                                    "demo: method 2 at the paper's sizes on the planar robot, with a video")
+                                    "demo: the paper's sizes (the config's method, 5 unless --method; "
+                                    "`make demo` gives --method 2) on the planar robot, with a video")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override any config key, e.g. --set robots.population=50 (repeatable)")
     p.add_argument("--backend", choices=["local", "ray"], help="default: the config's run.backend, local")
@@ -41,14 +42,20 @@ def resolve(args):
     from khepmj.errors import KhepmjError
     from khepmj.evolution.api import record_arenas
 
+    if args.method is not None:  # `is None`: --method 0 is given, and refused, not the default
+        try:
+            config.method_file(args.method)
+        except KhepmjError as exc:
+            raise KhepmjError(f"--method {args.method}: {exc}") from None
     sets = list(args.set)
     if args.arena:  # one --arena: that layout alone; several: the list (json is YAML's flow form)
         sets += [f"arena={args.arena[0]}", "arenas=[]"] if len(args.arena) == 1 else [
             "arenas=" + json.dumps(args.arena)]
-    for key, value in (("generations", args.generations), ("seed", args.seed),
-                       ("run.threads", args.threads), ("run.backend", args.backend),
-                       ("run.ray_address", args.ray_address)):
+    for flag, key, value in (("--generations", "generations", args.generations), ("--seed", "seed", args.seed),
+                             ("--threads", "run.threads", args.threads), ("--backend", "run.backend", args.backend),
+                             ("--ray-address", "run.ray_address", args.ray_address)):
         if value is not None:
+            config.check_value(flag, key, value)  # a bad one named as the flag, not as the config's --set
             sets.append(f"{key}={value}")
     if args.resume is None:
         cfg, _ = config.load(args.method, args.config, sets, args.preset)
@@ -56,6 +63,9 @@ def resolve(args):
         return cfg, None
     from khepmj.evolution.runs import RunDir
 
+    if args.out is not None:
+        raise KhepmjError(f"--out {args.out}: --resume continues the run in its own folder ({args.resume}); "
+                          "--out cannot be given with it")
     rundir = RunDir.open(args.resume)
     stored = rundir.config(whole=True)
     cfg = config.build(stored, str(rundir.path / "config.yaml"))
@@ -67,7 +77,9 @@ def resolve(args):
                 data = config.apply_override(data, assignment)
             given = config.build(data, f"{rundir.path / 'config.yaml'} with the flags given")
         else:
-            given, _ = config.load(args.method or cfg.method, args.config, sets, args.preset)
+            # a --config alone is compared with the run as written (its own method), not as the run's method
+            method = args.method if args.method is not None or args.config is not None else cfg.method
+            given, _ = config.load(method, args.config, sets, args.preset)
         if args.arena:
             record_arenas(given)
         else:
@@ -86,16 +98,26 @@ def main(argv=None):
     args = parse(argv)
     cfg, rundir = resolve(args)
 
+    from khepmj.evolution.api import worlds_for
+    from khepmj.evolution.coevolution import initial_state
+    from khepmj.evolution.runs import default_dir, new_run, open_state
+
+    worlds = worlds_for(cfg)
+    if rundir is not None:
+        return evolve(args, cfg, worlds, rundir, open_state(rundir, cfg, worlds))
+    # the first genomes and start points drawn before the folder is made: a bad value leaves nothing behind
+    state = initial_state(cfg, worlds)
+    with new_run(default_dir(cfg.method) if args.out is None else args.out, cfg.to_dict()) as rundir:
+        return evolve(args, cfg, worlds, rundir, state)
+
+
+def evolve(args, cfg, worlds, rundir, state) -> int:
+    """The generations from `state` into `rundir`, then the figures and what to look at."""
     from khepmj import config
-    from khepmj.evolution.api import backend_for, run_generations, worlds_for
-    from khepmj.evolution.runs import RunDir, default_dir, open_state
+    from khepmj.evolution.api import backend_for, run_generations
     from khepmj.progress import Progress
     from khepmj.viz import plots
 
-    worlds = worlds_for(cfg)
-    if rundir is None:
-        rundir = RunDir.create(args.out or default_dir(cfg.method), cfg.to_dict())
-    state = open_state(rundir, cfg, worlds)
     backend = backend_for(cfg, worlds)
     if args.preset in config.PRESET_NOTES:
         print(config.PRESET_NOTES[args.preset].format(method=cfg.method), file=sys.stderr)
