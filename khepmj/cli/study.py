@@ -19,7 +19,7 @@ def parse(argv=None):
     p.add_argument("--seeds", help="e.g. 0-9 or 0,3 (new study: 0-9; existing: its own)")
     p.add_argument("--arena", help="arena file or name (default arena/paper.xml)")
     p.add_argument("--config", type=Path, help="a study file holding these keys (methods, seeds, arena, preset, "
-                   "generations, set, test_trials, threads, backend, ray_address); flags override it")
+                   "generations, set, test_trials, test_seed, threads, backend, ray_address); flags override it")
     p.add_argument("--preset", help="quick: 8 generations, 30 robots, 8 patterns, 400 steps; "
                                     "demo: the paper's sizes on the planar robot, with videos")
     p.add_argument("--generations", type=int, help="default: the config's (100 in configs/base.yaml)")

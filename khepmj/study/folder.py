@@ -15,7 +15,6 @@ import yaml
 from khepmj import config
 from khepmj.errors import KhepmjError
 from khepmj.evolution.runs import atomic_write
-from khepmj.files import read_yaml
 
 STUDY = "study.yaml"
 CELL = "cell.json"
@@ -59,7 +58,8 @@ def cell_name(method: int, seed: int) -> str:
 
 
 def parse_numbers(value, flag: str, accepted: str, lo: int, hi: int | None = None) -> list:
-    """'1-8', '2,5,8', '0-3,7' or a YAML list -> sorted distinct integers within [lo, hi]."""
+    """'1-8', '2,5,8', '0-3,7' or a YAML list -> sorted distinct integers within [lo, hi]; flag: what to
+    name in a refusal (`--methods`, or a study file's key)."""
     text = ",".join(map(str, value)) if isinstance(value, list) else str(value)
     out = set()
     for part in text.replace(" ", "").split(","):
@@ -73,36 +73,64 @@ def parse_numbers(value, flag: str, accepted: str, lo: int, hi: int | None = Non
     return sorted(out)
 
 
-def parse_methods(value) -> list:
-    return parse_numbers(value, "--methods", f"methods 1 to {max(config.METHODS)} (the paper's 1-8, and "
+def parse_methods(value, flag: str = "--methods") -> list:
+    return parse_numbers(value, flag, f"methods 1 to {max(config.METHODS)} (the paper's 1-8, and "
                          f"9-{max(config.METHODS)} beyond it), e.g. 1-8, 2,5,8 or 8-12", 1, max(config.METHODS))
 
 
-def parse_seeds(value) -> list:
-    return parse_numbers(value, "--seeds", "non-negative integers, e.g. 0-9 or 0,3,5", 0)
+def parse_seeds(value, flag: str = "--seeds") -> list:
+    return parse_numbers(value, flag, "non-negative integers, e.g. 0-9 or 0,3,5", 0)
 
 
-def parse_sets(assignments) -> dict:
+def parse_sets(assignments, where: str = "--set") -> dict:
     """--set KEY=VALUE (a list of them, or a mapping from a study file) -> {key: parsed value}, sorted."""
     if isinstance(assignments, dict):
         assignments = [f"{k}={json.dumps(v)}" for k, v in assignments.items()]
     out = {}
     for a in assignments:
-        data = config.apply_override({}, str(a))
+        data = config.apply_override({}, str(a), where)
         for key, value in config.flatten(data).items():
             if key in OWNED_KEYS:
                 flag = {"arena": "--arena"}.get(key, f"--{key}s")
-                raise KhepmjError(f"--set {a}: a study sets '{key}' per cell; use {flag}")
+                raise KhepmjError(f"{where} {a}: a study sets '{key}' per cell; use {flag}")
             out[key] = value
     return dict(sorted(out.items()))
 
 
 def read_study_file(path: Path) -> dict:
-    data = read_yaml(path, "study file")
+    data = config.read_yaml(path, "study file")
     for key in data:
         if key not in FILE_KEYS:
             raise KhepmjError(f"study file {path}: unknown key '{key}' (accepted: {', '.join(FILE_KEYS)})")
+    check_file_values(data, f"study file {path}")
     return data
+
+
+def check_file_values(data: dict, source: str) -> None:
+    """A study file's own values, refused naming the file and key before any flag replaces them (as
+    config.load checks a run config's file as written). None: the default (study.yaml records it so)."""
+    def want(key, ok, what):
+        if data.get(key) is not None and not ok(data[key]):
+            raise KhepmjError(f"{source}: '{key}' must be {what}, got {data[key]!r}")
+
+    def integer(lo):
+        return lambda v: isinstance(v, int) and not isinstance(v, bool) and v >= lo
+
+    for key, parse in (("methods", parse_methods), ("seeds", parse_seeds)):
+        if key in data:
+            want(key, lambda v: isinstance(v, str | int | list), "a list or range such as 0-9")
+            parse(data[key], f"{source}: '{key}' =")
+    want("arena", lambda v: isinstance(v, str) and v.strip(), "an arena file or name (a string)")
+    want("preset", lambda v: v in config.PRESETS, f"one of {', '.join(config.PRESETS)}")
+    want("generations", integer(1), "an integer of at least 1")
+    want("test_trials", integer(1), "an integer of at least 1 (the paper: 10)")
+    want("test_seed", integer(0), "a non-negative integer")
+    want("threads", integer(1), "an integer of at least 1")
+    want("backend", lambda v: v in ("local", "ray"), "local or ray")
+    want("ray_address", lambda v: isinstance(v, str), "auto or HOST:PORT (a string)")
+    want("set", lambda v: isinstance(v, dict), "a mapping of config keys to values (robots.population: 50)")
+    if data.get("set"):
+        parse_sets(data["set"], f"{source}: 'set'")
 
 
 def load_definition(root: Path) -> Definition:
@@ -151,6 +179,20 @@ def finished_cells(root: Path) -> list:
         if m and (p / SUCCESS).is_file():
             cells.append((int(m.group(1)), int(m.group(2)), p))
     return sorted(cells)
+
+
+def cell_fingerprint(path: Path) -> str:
+    """The fingerprint of the simulator that ran the cell `path` (its cell.json), refused when it cannot
+    be told: without it, whether this checkout simulates the cell the same is unknown."""
+    what = f"cell {path.name}: its {CELL} (what simulated it)"
+    if not (path / CELL).is_file():
+        raise KhepmjError(f"{what} is missing, so whether this checkout simulates it the same cannot be told; "
+                          f"put {CELL} back, or move the cell away to run it again")
+    data = read_json(path / CELL)
+    if not isinstance(data, dict) or not isinstance(data.get("fingerprint"), str):
+        raise KhepmjError(f"{what} holds no fingerprint (damaged, or not khepmj's); put the cell's own {CELL} back, or "
+                          "move the cell away to run it again")
+    return data["fingerprint"]
 
 
 def read_json(path: Path) -> dict:

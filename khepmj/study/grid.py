@@ -38,6 +38,7 @@ from khepmj.study.folder import (  # noqa: F401 (the study's names, also for cal
     TEST_SEED,
     TEST_TRIALS,
     Definition,
+    cell_fingerprint,
     cell_name,
     evaluations_per_generation,
     finished_cells,
@@ -80,7 +81,10 @@ def resolve(opts: Options) -> tuple[Definition, Definition | None, list, list]:
         existing = load_definition(out)
     elif out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise KhepmjError(f"--out {out}: exists and is not a study (no {STUDY}); choose a new or empty folder")
-    given = read_study_file(opts.config_file) if opts.config_file else {}
+    # the file's own values checked first (read_study_file), so that one a flag replaces is still named
+    given = read_study_file(opts.config_file) if opts.config_file is not None else {}
+    if opts.threads is not None:
+        config.check_value("--threads", "run.threads", opts.threads)
     for key in ("methods", "seeds", "arena", "preset", "generations", "test_trials", "threads", "backend",
                 "ray_address"):
         value = getattr(opts, key)
@@ -172,7 +176,7 @@ def run(opts: Options) -> int:
     fp = of_run(world, cfg0)
     root = Path(opts.out)
     for _, _, path in finished_cells(root):
-        theirs = read_json(path / CELL).get("fingerprint") if (path / CELL).is_file() else None
+        theirs = cell_fingerprint(path)
         if theirs != fp:
             raise KhepmjError(f"cell {path.name} was simulated with fingerprint {theirs}, this checkout gives "
                               f"{fp}: the simulation changed; finish this study with the code that started it, "
@@ -250,7 +254,7 @@ def check_cell(rundir: RunDir, cfg: config.Config, fp: str) -> None:
         if not key.startswith("run.") and stored.get(key) != want[key]:
             raise KhepmjError(f"cell {rundir.path}: its config.yaml has {key}={stored.get(key)!r}, the study "
                               f"gives {want[key]!r}; move the cell away to rerun it")
-    theirs = read_json(rundir.path / CELL).get("fingerprint") if (rundir.path / CELL).is_file() else None
+    theirs = cell_fingerprint(rundir.path)
     if theirs != fp:
         raise KhepmjError(f"cell {rundir.path.name} was started with fingerprint {theirs}, this checkout gives "
                           f"{fp}; finish it with the code that started it, or move the cell away")
