@@ -301,7 +301,8 @@ def check_combinations(cfg: Config, source: str) -> None:
     co = cfg.coevolution
     # the modified scheme's top k of each population judge the other: k past a population's size would
     # be clamped to all of it, quietly the standard scheme's step
-    sizes = {"robots.population": cfg.robots.size(), "patterns.population": cfg.patterns.population}
+    robots = "robots.cma.population" if cfg.robots.size() != cfg.robots.population else "robots.population"
+    sizes = {robots: cfg.robots.size(), "patterns.population": cfg.patterns.population}
     for key, n in sizes.items():
         if co.scheme == "modified" and co.top_k > n:
             raise KhepmjError(f"{source}: 'coevolution.top_k' = {co.top_k} is larger than the {n} of {key} "
