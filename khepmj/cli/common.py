@@ -16,6 +16,10 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
 
     def _get_help_string(self, action):
         text = action.help or ""
+        # a flag (store_true, store_false) takes no value: its default is the dest's, not the flag's
+        # (--no-before's True means "off unless given"), so showing it misleads
+        if action.nargs == 0:
+            return text
         if action.default not in (None, False, [], argparse.SUPPRESS) and "default" not in text:
             text += " (default: %(default)s)"
         return text
@@ -34,13 +38,50 @@ def parser(command: str, doc: str | None) -> argparse.ArgumentParser:
     return Parser(prog=f"khepmj {command}", description=doc, formatter_class=HelpFormatter)
 
 
+def whole_number(least: int):
+    """An argparse type: a whole number `least` or more, so that argparse refuses `--seed -1` in one line
+    (numpy's own refusal comes as a traceback, and after the work has started)."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+        if value < least:
+            raise argparse.ArgumentTypeError(f"{value}: give {least} or more")
+        return value
+
+    parse.__name__ = f"whole number >= {least}"
+    return parse
+
+
+non_negative_int = whole_number(0)  # seeds
+positive_int = whole_number(1)  # sizes, counts, threads
+
+
 def refuse_existing(outputs: list[tuple[str, object]], force: bool) -> None:
     """The files a command is about to write, with the option that names each ([("--out", path)]; a path
-    None: not asked for): one that exists is refused in one line unless --force, before any work, so
-    that nothing there is replaced."""
+    None: not asked for), checked before any work: one that exists is refused in one line unless --force,
+    so that nothing there is replaced; a folder, or a path under a file, is refused whatever --force says
+    (no replacing could make it writable). A missing folder above it is made when it is written
+    (make_parent)."""
     for option, path in outputs:
-        if path is not None and os.path.lexists(path) and not force:
+        if path is None:
+            continue
+        path = Path(path)
+        if path.is_dir():
+            raise KhepmjError(f"{option} {path}: is a folder, not a file: give a file name")
+        above = next((a for a in path.parents if os.path.lexists(a)), None)
+        if above is not None and not above.is_dir():
+            raise KhepmjError(f"{option} {path}: {above} is a file, not a folder")
+        if os.path.lexists(path) and not force:
             raise KhepmjError(f"{option} {path}: exists; pass --force to replace it")
+
+
+def make_parent(path) -> Path:
+    """`path` once the folders above it exist (every output of a command: --json, --png, --out alike)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return path
 
 
 def json_output(p: argparse.ArgumentParser, what: str = "also write the figures here") -> None:
