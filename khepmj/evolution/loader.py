@@ -38,22 +38,26 @@ class Loaded:
         return world.get("model") if isinstance(world, dict) else None
 
 
+# what SOURCE may be, for each refusal of one that is none of them
+ACCEPTED = "a run folder (best.npz and config.yaml), a controller .npz (key 'genome') or a tree.npz"
+
+
 def load_controller(source) -> Loaded:
     """The controller of a run folder, a controller .npz or a tree.npz."""
     path = Path(source)
     config: dict = {}
     if path.is_dir():
-        if (path / "config.yaml").exists():
-            config = read_yaml(path / "config.yaml")
         npz_path = path / "best.npz"
         if not npz_path.exists():
             raise KhepmjError(f"run folder {source} has no best.npz yet (it has not finished a generation; "
                               "give a run folder holding best.npz or a controller .npz)")
+        config = _run_config(path)
     elif path.exists():
         npz_path = path
     else:
-        raise KhepmjError(f"{source}: not found, no such run folder or file (give a run folder holding best.npz, "
-                          "a controller .npz or a tree.npz)")
+        raise KhepmjError(f"{source}: not found, no such run folder or file (give {ACCEPTED})")
+    if _is_npy(npz_path):  # np.load gives an array, not an archive: say so before read_npz trips on it
+        raise KhepmjError(f"{npz_path}: an .npy array, not a controller (give {ACCEPTED})")
     arrays = read_npz(npz_path, "a controller .npz (key 'genome') nor a tree.npz")
     if is_tree_file(arrays):
         tree = load_tree(npz_path)
@@ -65,8 +69,34 @@ def load_controller(source) -> Loaded:
         return Loaded(tree, config, path)
     if "genome" not in arrays:
         raise KhepmjError(f"{npz_path} has no key 'genome' (keys: {', '.join(arrays) or 'none'})")
-    genome = arrays["genome"]
-    return Loaded(check_genomes(genome)[0], config, path)
+    try:
+        genome = check_genomes(arrays["genome"])[0]
+    except KhepmjError as exc:  # the check names no file: name it
+        raise KhepmjError(f"{npz_path}: key 'genome': {exc}") from None
+    return Loaded(genome, config, path)
+
+
+def _run_config(folder: Path) -> dict:
+    """A run folder's config.yaml, checked as `evolve --resume` checks it (unknown keys, types, ranges), over
+    the defaults so that a hand-made folder may give only some keys. A folder without one is refused: its
+    controller would be tested with the defaults unseen (a bare controller .npz says so by being one)."""
+    from khepmj import config as configs
+
+    path = folder / "config.yaml"
+    if not path.is_file():
+        raise KhepmjError(f"run folder {folder} has no config.yaml (not a complete run folder; to test its "
+                          f"controller with the defaults, give the .npz itself: {folder / 'best.npz'})")
+    data = read_yaml(path)
+    configs.build(configs.merge(configs.load()[1], data), str(path))
+    return data
+
+
+def _is_npy(path: Path) -> bool:
+    try:
+        with open(path, "rb") as f:
+            return f.read(6) == b"\x93NUMPY"
+    except OSError:
+        return False  # read_npz says why it cannot be read
 
 
 def test_config(loaded: Loaded, arenas=None, model: str | None = None):
