@@ -12,8 +12,8 @@ evaluator's numpy loop, in the arena and robot model it was distilled in unless 
 import json
 from pathlib import Path
 
+from khepmj.cli.common import make_parent, non_negative_int, positive_int, refuse_existing
 from khepmj.cli.common import parser as cli_parser
-from khepmj.cli.common import refuse_existing
 from khepmj.world.motion import ROBOT_MODEL_NAMES
 
 
@@ -28,8 +28,8 @@ def main(argv=None):
     p.add_argument("--png", type=Path, help="also draw the test over the arena here (one file per arena when several: "
                    "NAME-ARENA.png)")
     p.add_argument("--model", choices=ROBOT_MODEL_NAMES, help="robot model (default: the run's world.model)")
-    p.add_argument("--seed", type=int, default=0, help="noise seed of the test")
-    p.add_argument("--threads", type=int)
+    p.add_argument("--seed", type=non_negative_int, default=0, help="noise seed of the test")
+    p.add_argument("--threads", type=positive_int, help="cores to evaluate on (default: all)")
     p.add_argument("--backend", choices=["local", "ray"], default="local")
     p.add_argument("--ray-address")
     p.add_argument("--no-progress", action="store_true", help="no progress bar or lines on stderr")
@@ -83,7 +83,7 @@ def main(argv=None):
     if args.json:
         tested = {"arena": world.arena_path.name, **tested.pop("arenas")[0], "lamps": 1,
                   "lamp_mm": world.goal_mm.tolist(), **tested}
-        args.json.write_text(json.dumps({**res, **tested}, indent=1))
+        make_parent(args.json).write_text(json.dumps({**res, **tested}, indent=1))
     return 0
 
 
@@ -125,7 +125,7 @@ def _generalisation(args, loaded, worlds, cfg) -> int:
         print(f"  {r['arena']}: {r['success_rate']:.3f}  (per lamp, %: {rates})")
     if args.json:
         results = [{**r, **at} for r, at in zip(results, tested.pop("arenas"))]
-        args.json.write_text(json.dumps({"success_rate": overall, "trials": args.trials, "lamps": lamps,
+        make_parent(args.json).write_text(json.dumps({"success_rate": overall, "trials": args.trials, "lamps": lamps,
                                          "arenas": results, **tested}, indent=1))
     return 0
 

@@ -15,6 +15,7 @@ import json
 import time
 from pathlib import Path
 
+from khepmj.cli.common import non_negative_int, positive_int
 from khepmj.cli.common import parser as cli_parser
 from khepmj.world.motion import ROBOT_MODEL_NAMES
 
@@ -29,11 +30,12 @@ def parse_args(argv=None):
     p.add_argument("--random-starts", type=int, default=100, help="random free starts per round (beside the 100 "
                    "test starts)")
     p.add_argument("--trials", type=int, default=10, help="trials per test start for the success rates (paper: 10)")
-    p.add_argument("--seed", type=int, default=0, help="noise seed of the test; the training episodes' seeds "
+    p.add_argument("--seed", type=non_negative_int, default=0,
+                   help="noise seed of the test; the training episodes' seeds "
                    "derive from it")
     p.add_argument("--arena", help="arena file or name (default: the run's)")
     p.add_argument("--model", choices=ROBOT_MODEL_NAMES, help="robot model (default: the run's world.model)")
-    p.add_argument("--threads", type=int, default=1, help="cores for the MLP's test (the tree runs on one)")
+    p.add_argument("--threads", type=positive_int, default=1, help="cores for the MLP's test (the tree runs on one)")
     return p.parse_args(argv)
 
 
@@ -56,6 +58,9 @@ def main(argv=None) -> int:
     out = args.out or Path("explain") / (args.source.stem if args.source.is_file() else args.source.resolve().name)
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise KhepmjError(f"--out {out} already exists and is not empty: choose another folder")
+    above = next((a for a in out.parents if a.exists()), None)
+    if above is not None and not above.is_dir():  # else minutes of distilling, then no folder to write
+        raise KhepmjError(f"--out {out}: {above} is a file, not a folder")
 
     from khepmj import explain
     from khepmj.sim.from_config import evaluator_for

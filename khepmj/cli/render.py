@@ -15,8 +15,8 @@ import argparse
 
 import numpy as np
 
+from khepmj.cli.common import non_negative_int, positive_int, refuse_existing
 from khepmj.cli.common import parser as cli_parser
-from khepmj.cli.common import refuse_existing
 from khepmj.errors import KhepmjError
 from khepmj.evolution.loader import load_controller, test_config
 from khepmj.sim.from_config import evaluator_for
@@ -33,16 +33,17 @@ def parse_args(argv=None) -> argparse.Namespace:
     p.add_argument("--arena", help="arena file or name (default: the run's, else paper)")
     p.add_argument("--model", choices=ROBOT_MODEL_NAMES, help="robot model (default: the run's world.model)")
     p.add_argument("--starts", action="append",
-                   help=f"a number N of spread test points (default {render.DEFAULT_STARTS}), or "
-                        "x,y,heading triples in mm, mm, rad; repeat or separate with ';'")
-    p.add_argument("--steps", type=int,
+                   help=f"a number N of spread test points, 1 to 100 (default {render.DEFAULT_STARTS}), or "
+                        "x,y,heading triples in mm, mm, rad (x,y alone: heading 0); repeat or separate "
+                        "with ';'")
+    p.add_argument("--steps", type=positive_int,
                    help="control steps per run (default: the run's max_steps, else 2000)")
     p.add_argument("--size", default="{}x{}".format(*render.DEFAULT_SIZE), help="video frame WxH")
     p.add_argument("--fps", type=float, default=render.DEFAULT_FPS, help="video frames per second")
-    p.add_argument("--every", type=int, default=render.DEFAULT_EVERY,
+    p.add_argument("--every", type=positive_int, default=render.DEFAULT_EVERY,
                    help="one frame per K control steps (default %(default)s)")
-    p.add_argument("--trials", type=int, default=10, help="trials per start point for --grid-png")
-    p.add_argument("--seed", type=int, default=0, help="noise seed")
+    p.add_argument("--trials", type=positive_int, default=10, help="trials per start point for --grid-png")
+    p.add_argument("--seed", type=non_negative_int, default=0, help="noise seed")
     p.add_argument("--no-progress", action="store_true", help="no progress bar or lines on stderr")
     p.add_argument("--force", action="store_true", help="replace an existing --out or --grid-png")
     return p.parse_args(argv)
@@ -52,7 +53,9 @@ def parse_size(text: str) -> tuple[int, int]:
     try:
         width, height = (int(v) for v in text.lower().split("x"))
     except ValueError:
-        raise KhepmjError(f"--size {text!r}: give WIDTHxHEIGHT in pixels, e.g. 480x480") from None
+        width = height = 0
+    if width < 1 or height < 1:
+        raise KhepmjError(f"--size {text!r}: give WIDTHxHEIGHT in pixels, e.g. 480x480")
     return width, height
 
 
@@ -62,10 +65,11 @@ def parse_starts(values: list[str] | None, world: World):
         return None
     items = [s.strip() for v in values for s in v.split(";") if s.strip()]
     if len(items) == 1 and "," not in items[0]:
-        try:
-            return render.spread_starts(world, int(items[0]))
-        except ValueError:
-            raise KhepmjError(f"--starts {items[0]!r}: give a number or x,y,heading triples") from None
+        n = int(items[0]) if items[0].isdigit() else 0
+        if not 1 <= n <= len(render.test_points(world)):
+            raise KhepmjError(f"--starts {items[0]!r}: give a number of test points, 1 to "
+                              f"{len(render.test_points(world))}, or x,y,heading triples")
+        return render.spread_starts(world, n)
     starts = []
     for item in items:
         try:
@@ -84,19 +88,20 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     if not args.out and not args.grid_png:
         raise KhepmjError("nothing to do: give --out FILE.mp4|FILE.gif and/or --grid-png FILE.png")
+    if not args.fps > 0 or args.fps == float("inf"):  # also NaN
+        raise KhepmjError(f"--fps {args.fps:g}: give a number of video frames per second above 0")
+    size = parse_size(args.size)
     refuse_existing([("--out", args.out), ("--grid-png", args.grid_png)], args.force)
     loaded = load_controller(args.source)
     genome = loaded.controller
     cfg = test_config(loaded, [args.arena] if args.arena else None, args.model)
     if args.steps is not None:
-        if args.steps < 1:
-            raise KhepmjError(f"--steps {args.steps}: give 1 or more control steps")
         cfg.evaluation.max_steps = args.steps
     world = World(cfg.arena, model=cfg.world.model)
     sim = evaluator_for(cfg, world)
     if args.out:
         starts = parse_starts(args.starts, world)
-        frames = render.write_video(genome, world, args.out, starts=starts, size=parse_size(args.size),
+        frames = render.write_video(genome, world, args.out, starts=starts, size=size,
                                     fps=args.fps, every=args.every, seed=args.seed, simulator=sim,
                                     progress=not args.no_progress)
         print(f"wrote {args.out}: {frames} frames at {args.fps:g} fps")

@@ -19,6 +19,7 @@ import argparse
 import json
 from pathlib import Path
 
+from khepmj.cli.common import non_negative_int, positive_int
 from khepmj.cli.common import parser as cli_parser
 from khepmj.errors import KhepmjError
 from khepmj.world.motion import ROBOT_MODEL_NAMES
@@ -37,11 +38,12 @@ def parse_args(argv=None) -> argparse.Namespace:
     p.add_argument("--start", default="1", help=f"the first episode: a test start number 1..{N_TEST_STARTS}, or "
                    "X,Y,HEADING in mm, mm and radians (0 = +x, counter-clockwise; end it with deg for "
                    "degrees, e.g. 250,700,90deg)")
-    p.add_argument("--seed", type=int, default=0, help="noise seed of the test starts (as evaluate --seed: "
+    p.add_argument("--seed", type=non_negative_int, default=0,
+                   help="noise seed of the test starts (as evaluate --seed: "
                    "test start K runs that test's trial 0 from point K)")
     p.add_argument("--speed", type=float, default=1.0, help=f"real-time factor (1: 100 control steps a second; "
                    f"the +/- keys step through {', '.join(f'{s:g}' for s in SPEEDS)})")
-    p.add_argument("--steps", type=int, help="for scripts and tests: after N control steps of the first "
+    p.add_argument("--steps", type=positive_int, help="for scripts and tests: after N control steps of the first "
                    "episode (or its end, if sooner) close the window and print the job and the pose as JSON")
     return p.parse_args(argv)
 
@@ -77,8 +79,6 @@ def parse_start(text: str):
 def main(argv=None) -> int:
     """`khepmj view`: 0 once the window is closed."""
     args = parse_args(argv)
-    if args.steps is not None and args.steps < 1:
-        raise KhepmjError(f"--steps {args.steps}: give 1 or more control steps")
     start, test_index = parse_start(args.start)
     from khepmj.evolution.loader import load_controller, test_config
     from khepmj.sim.from_config import settings_for
