@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from khepmj.cli.common import json_output, refuse_existing
+from khepmj.cli.common import json_output, make_parent, positive_int, refuse_existing
 from khepmj.cli.common import parser as cli_parser
 from khepmj.world.motion import ROBOT_MODEL_NAMES
 
@@ -324,19 +324,20 @@ def main(argv=None):
     p = cli_parser("bench", __doc__)
     json_output(p)
     p.add_argument("--arena", default=None)
-    p.add_argument("--batch", type=int, default=600)
-    p.add_argument("--steps", type=int, default=300, help="control steps per job")
-    p.add_argument("--threads", type=int)
-    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--batch", type=positive_int, default=600, help="robots per batch")
+    p.add_argument("--steps", type=positive_int, default=300, help="control steps per job")
+    p.add_argument("--threads", type=positive_int, help="cores (default: all)")
+    p.add_argument("--repeats", type=positive_int, default=3, help="timings of each loop (the median is kept)")
     p.add_argument("--models", nargs="+", default=["wheeled", "planar"], choices=ROBOT_MODEL_NAMES,
                    help="robot models to time (the first also gets the numpy and naive loops)")
     p.add_argument("--no-before", dest="before", action="store_false",
                    help="skip timing the loop as it was before issue 11 (MuJoCo's rangefinders, midphase, islands)")
-    p.add_argument("--generations", type=int, nargs="+", metavar=("G", "METHOD"),
+    p.add_argument("--generations", type=positive_int, nargs="+", metavar=("G", "METHOD"),
                    help="time G generations of each METHOD at the paper's sizes")
-    p.add_argument("--vector", type=int, metavar="N", help="time the Gymnasium vector env of N robots instead")
+    p.add_argument("--vector", type=positive_int, metavar="N", help="time the Gymnasium vector env of N robots instead")
     args = p.parse_args(argv)
     refuse_existing([("--json", args.json)], args.force)  # before minutes of timing, not after
+    check_inputs(args)
     if args.vector:
         res = vector_bench(args)
     elif args.generations:
@@ -347,6 +348,22 @@ def main(argv=None):
         res = evaluator_bench(args)
     res["date"] = time.strftime("%Y-%m-%d")
     if args.json:
-        args.json.write_text(json.dumps(res, indent=1))
+        make_parent(args.json).write_text(json.dumps(res, indent=1))
     return 0
+
+
+def check_inputs(args) -> None:
+    """What argparse cannot check, before the first line of output: the methods of --generations and the
+    arena (a bad one would fail after "model wheeled ..." was printed)."""
+    from khepmj import config
+    from khepmj.errors import KhepmjError
+    from khepmj.world.world import World
+
+    for method in (args.generations or [])[1:]:
+        try:
+            config.method_file(method)
+        except KhepmjError as exc:
+            raise KhepmjError(f"--generations {' '.join(map(str, args.generations))}: {exc}") from None
+    if args.arena is not None:
+        World(args.arena, model=args.models[0])
 
