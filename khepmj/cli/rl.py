@@ -15,6 +15,10 @@ from khepmj.cli.common import parser as cli_parser
 from khepmj.errors import KhepmjError
 from khepmj.world.motion import ROBOT_MODEL_NAMES
 
+# what khepmj.rl.ppo.train writes into --out (with its temporary files): a folder holding anything else is
+# no PPO run, and resuming into it would mix a PPO run into another's files
+PPO_FILES = ("config.json", "model.zip", "curve.json", "result.json", "config.tmp", "curve.tmp", "result.tmp",
+             "model-tmp.zip")
 POLICY_NAMES = ("mlp17", "64x64")  # khepmj.rl.ppo.POLICIES, named here so --help needs no torch
 
 
@@ -59,21 +63,54 @@ def main(argv=None):
         raise KhepmjError(f"--reward {args.reward!r}: not one of fitness, shaped")
     if points > budget:
         raise KhepmjError(f"--curve-points {points}: more than the {budget} environment steps of --steps")
-    if args.out.exists() and not args.out.is_dir():
-        raise KhepmjError(f"--out {args.out}: exists and is not a folder")
 
     from khepmj.world.world import World
 
     world = World(args.arena, model=args.model)  # an unknown arena stops here, before anything is written
-    from khepmj.rl import ppo as rl
-
     settings = {"budget": budget, "policy": args.policy, "seed": seed, "envs": envs, "rollout_steps": rollout,
                 "reward": args.reward, "max_steps": max_steps, "trials": trials, "curve_points": points,
                 "arena": str(world.arena_path.name), "model": world.robot_model}
+    check_out(args.out, settings)
+    from khepmj.rl import ppo as rl
+
     result = rl.train(args.out, world, settings, progress=lambda line: print(line, flush=True))
     print(f"success rate {result['success_rate']:.3f} after {result['env_steps']:,} environment steps "
           f"({args.out / 'result.json'})")
     return 0
+
+
+def check_out(out: Path, settings: dict) -> None:
+    """--out is new, empty, or a PPO run of these same settings (its config.json, which khepmj.rl.ppo.train
+    resumes): anything else (an evolution run, a study, a file) is refused before anything is written there."""
+    import json
+
+    above = next((a for a in out.parents if a.exists()), None)
+    if above is not None and not above.is_dir():
+        raise KhepmjError(f"--out {out}: {above} is a file, not a folder")
+    if not out.exists():
+        return
+    if not out.is_dir():
+        raise KhepmjError(f"--out {out}: exists and is not a folder (give a new or empty folder, or a PPO run "
+                          "to resume)")
+    if not any(out.iterdir()):
+        return
+    config = out / "config.json"
+    others = sorted(p.name for p in out.iterdir() if p.name not in PPO_FILES)
+    if others or not config.is_file():
+        what = f"holds {others[0]}, which khepmj rl does not write" if others else "holds no config.json"
+        raise KhepmjError(f"--out {out}: {what}: not a PPO run to resume (give a new or empty folder, or a "
+                          "PPO run of the same settings)")
+    try:
+        old = json.loads(config.read_text())
+    except (OSError, ValueError) as exc:
+        raise KhepmjError(f"--out {out}: its config.json is not readable JSON ({exc}): not a PPO run of "
+                          "khepmj rl") from None
+    if not isinstance(old, dict):
+        raise KhepmjError(f"--out {out}: its config.json is not a mapping of settings: not a PPO run of khepmj rl")
+    if old != settings:
+        changed = sorted(k for k in set(old) | set(settings) if old.get(k) != settings.get(k))
+        raise KhepmjError(f"--out {out} holds a run with other settings ({', '.join(changed)} differ): "
+                          "give another --out, or the same settings to resume it")
 
 
 def _count(text: str, flag: str, least: int = 1) -> int:
