@@ -14,8 +14,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from khepmj.cli.common import make_parent, refuse_existing
 from khepmj.cli.common import parser as cli_parser
-from khepmj.cli.common import refuse_existing
 from khepmj.errors import KhepmjError
 
 
@@ -42,9 +42,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--force", action="store_true", help="replace an existing --out")
     args = p.parse_args(argv)
     lamp = _point(args.lamp) if args.lamp is not None else None
+    if args.out.suffix.lower() != ".xml":  # an arena file is MJCF, and World finds arenas by .xml
+        raise KhepmjError(f"--out {args.out}: give a name ending in .xml (an arena file, e.g. arena/ks-lamp.xml)")
     refuse_existing([("--out", args.out)], args.force)
-    if not args.out.parent.is_dir():
-        raise KhepmjError(f"--out {args.out}: no folder {args.out.parent}")
 
     from khepmj.world import ksworld
 
@@ -54,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
     warning = conv.warning(source)
     if warning:
         print(f"warning: {warning}", file=sys.stderr)
-    _write_checked(conv.xml, args.out, source)
+    _write_checked(conv.xml, make_parent(args.out), source)
     gx, gy = conv.lamps_mm[0]
     print(f"wrote {args.out}: {conv.n_walls} wall bricks, {conv.n_bricks} other bricks, "
           f"{conv.n_corks} corks, {len(conv.lamps_mm)} lamp(s), the goal at ({gx:g}, {gy:g}) mm; "

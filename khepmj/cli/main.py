@@ -33,8 +33,10 @@ def usage() -> str:
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if not argv or argv[0] in ("-h", "--help"):
+        # `khepmj` alone is a request for help, as --help is (as pip's or cargo's): the commands, exit 0;
+        # it changes nothing, so there is no mistake for an error line to name
         print(usage())
-        return 0 if argv else 2
+        return 0
     if argv[0] == "--version":
         from khepmj import __version__
 

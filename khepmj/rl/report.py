@@ -45,8 +45,9 @@ def rows(folder: Path) -> list[dict]:
         try:
             out += _rows_of(d)
         except (KeyError, TypeError, IndexError) as e:
-            raise KhepmjError(f"{d}: its JSON lacks {e} (not written by khepmj rl or "
-                              "research/env_steps.py?)") from None
+            name = "result.json" if _PPO.fullmatch(d.name) else "steps.json"
+            raise KhepmjError(f"{d}: its JSON {_why(e)} ({name} must be {_LAYOUT[name]}, as "
+                              f"{_WRITER[name]} writes it)") from None
     return out
 
 
@@ -82,11 +83,27 @@ def _rows_of(d: Path) -> list[dict]:
     return out
 
 
+# what each file must hold, for the message that refuses one that does not
+_LAYOUT = {"result.json": "a mapping with 'curve', a list of [env steps, success rate]",
+           "steps.json": "a mapping with 'generations', 'generations_checked_against_log' and 'at_marks', a list "
+                         "of mappings with 'mark', 'env_steps', 'success_rate' and 'generation'"}
+
+_WRITER = {"result.json": "khepmj rl", "steps.json": "research/env_steps.py"}
+
+
+def _why(e: Exception) -> str:
+    return f"lacks {e}" if isinstance(e, KeyError) else f"holds the wrong kind of value ({e})"
+
+
 def _read(path: Path) -> dict:
     try:
-        return json.loads(path.read_text())
+        data = json.loads(path.read_text())
     except (OSError, ValueError) as e:
         raise KhepmjError(f"{path}: not readable JSON ({e})") from None
+    if not isinstance(data, dict):  # a list's r["curve"] would be a TypeError without a key to name
+        raise KhepmjError(f"{path}: holds a JSON {type(data).__name__}, not {_LAYOUT[path.name]} (as "
+                          f"{_WRITER[path.name]} writes it)")
+    return data
 
 
 def _ppo_curves(folder: Path) -> dict:
@@ -99,7 +116,8 @@ def _ppo_curves(folder: Path) -> dict:
             try:
                 out[d.name] = (m["policy"], _read(d / "result.json")["curve"])
             except (KeyError, TypeError) as e:
-                raise KhepmjError(f"{d}: its JSON lacks {e} (not written by khepmj rl?)") from None
+                raise KhepmjError(f"{d}: its JSON {_why(e)} (result.json must be {_LAYOUT['result.json']}, as "
+                                  "khepmj rl writes it)") from None
     return out
 
 
