@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from cli import one_line_error
+
 from khepmj.cli.common import refuse_existing
 from khepmj.errors import KhepmjError
 
