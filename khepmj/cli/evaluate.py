@@ -19,7 +19,8 @@ from khepmj.world.motion import ROBOT_MODEL_NAMES
 
 def main(argv=None):
     p = cli_parser("evaluate", __doc__)
-    p.add_argument("source", type=Path, help="a run folder, a controller .npz (key 'genome') or a tree.npz")
+    p.add_argument("source", type=Path, help="a run folder (best.npz and config.yaml), a controller .npz (key "
+                   "'genome'; tested with the defaults' arena and evaluation) or a tree.npz")
     p.add_argument("--trials", type=int, default=10, help="runs from every start point (paper: 10)")
     p.add_argument("--json", type=Path, help="also write the results here")
     p.add_argument("--arena", action="append", help="arena file (default: the run's first); repeat it to "
