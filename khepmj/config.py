@@ -174,45 +174,10 @@ def flatten(d: dict, prefix: str = "") -> dict:
     return out
 
 
-class _Duplicate(Exception):
-    def __init__(self, key, line, first):
-        self.key, self.line, self.first = key, line, first
-
-
-class UniqueKeyLoader(yaml.SafeLoader):
-    """yaml's SafeLoader, but a key given twice in one mapping is refused: plain YAML keeps the last
-    silently, so `method: 5` and a later `method: 6` would run method 6 unnoticed."""
-
-    def construct_mapping(self, node, deep=False):
-        seen = {}
-        for key_node, _ in node.value:
-            if not isinstance(key_node, yaml.ScalarNode) or key_node.tag == "tag:yaml.org,2002:merge":
-                continue  # `<<: *anchor` merges may be overridden: that is what they are for
-            key = self.construct_object(key_node)
-            line = key_node.start_mark.line + 1
-            if key in seen:
-                raise _Duplicate(key, line, seen[key])
-            seen[key] = line
-        return super().construct_mapping(node, deep)
-
-
-def read_yaml(path, what: str | None = None) -> dict:
-    """files.read_yaml (which names an unreadable, malformed or non-mapping file), with no key given twice."""
-    data = files.read_yaml(path, what)
-    if data:
-        name = f"{what} {path}" if what else str(path)
-        try:
-            yaml.load(Path(path).read_text(encoding="utf-8"), UniqueKeyLoader)  # noqa: S506 (a SafeLoader)
-        except _Duplicate as d:
-            raise KhepmjError(f"{name} line {d.line}: key {d.key!r} given twice (first at line {d.first}); "
-                              "give it once") from None
-    return data
-
-
 def load_file(path: Path, chain: tuple = ()) -> tuple[dict, list]:
     """The merged raw mapping of a file and its `base:` chain, and the files read."""
     path = Path(path)
-    data = read_yaml(path, "config file")
+    data = files.read_yaml(path, "config file")
     base = data.pop("base", None)
     if base is None:
         return data, [path]

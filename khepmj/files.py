@@ -22,15 +22,24 @@ CUT = "cut short or damaged"
 def read_npz(path, what: str = "an .npz file") -> dict[str, np.ndarray]:
     """Every array of an .npz (no pickles), read whole so that a damaged member fails here."""
     path = Path(path)
+    damaged = (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError)
     try:
-        with np.load(path, allow_pickle=False) as a:
-            if not isinstance(a, np.lib.npyio.NpzFile):
-                raise KhepmjError(f"{path}: an .npy array, not {what}")
+        a = np.load(path, allow_pickle=False)
+    except damaged as exc:
+        raise _not_npz(path, what, exc) from None
+    if not isinstance(a, np.lib.npyio.NpzFile):  # an .npy file: an array, no archive
+        raise KhepmjError(f"{path}: an .npy array, not {what}")
+    try:
+        with a:
             return {k: a[k] for k in a.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as exc:
-        # np.load names a file that is no zip at all a pickle it will not load: say what it is
-        reason = "not a zip archive" if "pickle" in str(exc) or "zip file" in str(exc) else _first_line(exc)
-        raise KhepmjError(f"{path}: not {what} ({CUT}: {reason})") from None
+    except damaged as exc:
+        raise _not_npz(path, what, exc) from None
+
+
+def _not_npz(path: Path, what: str, exc: Exception) -> KhepmjError:
+    # np.load names a file that is no zip at all a pickle it will not load: say what it is
+    reason = "not a zip archive" if "pickle" in str(exc) or "zip file" in str(exc) else _first_line(exc)
+    return KhepmjError(f"{path}: not {what} ({CUT}: {reason})")
 
 
 def read_text(path) -> str:
@@ -48,10 +57,33 @@ def read_text(path) -> str:
     return text
 
 
+class _Duplicate(Exception):
+    def __init__(self, key, line, first):
+        self.key, self.line, self.first = key, line, first
+
+
+class UniqueKeyLoader(yaml.SafeLoader):
+    """yaml's SafeLoader, but a key given twice in one mapping is refused: plain YAML keeps the last
+    silently, so `method: 5` and a later `method: 6` would run method 6 unnoticed."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            if not isinstance(key_node, yaml.ScalarNode) or key_node.tag == "tag:yaml.org,2002:merge":
+                continue  # `<<: *anchor` merges may be overridden: that is what they are for
+            key = self.construct_object(key_node)
+            line = key_node.start_mark.line + 1
+            if key in seen:
+                raise _Duplicate(key, line, seen[key])
+            seen[key] = line
+        return super().construct_mapping(node, deep)
+
+
 def read_yaml(path, what: str | None = None) -> dict:
     """A YAML mapping (an empty file is an empty one). what: for a file a user wrote, what to call it
     ("config file", "study file"): it may end without a line break, and a message names it so;
-    None: a file khepmj wrote (into a run folder), cut short when it stops in the middle of a line."""
+    None: a file khepmj wrote (into a run folder), cut short when it stops in the middle of a line. A key
+    given twice in one mapping is refused (UniqueKeyLoader)."""
     path = Path(path)
     name = f"{what} {path}" if what else str(path)
     if what is None:
@@ -64,7 +96,10 @@ def read_yaml(path, what: str | None = None) -> dict:
         except (OSError, UnicodeDecodeError) as exc:
             raise KhepmjError(f"{name}: cannot be read ({_first_line(exc)})") from None
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, UniqueKeyLoader)  # noqa: S506 (a SafeLoader)
+    except _Duplicate as d:
+        raise KhepmjError(f"{name} line {d.line}: key {d.key!r} given twice (first at line {d.first}); "
+                          "give it once") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" line {mark.line + 1}" if mark else ""

@@ -56,9 +56,7 @@ def load_controller(source) -> Loaded:
         npz_path = path
     else:
         raise KhepmjError(f"{source}: not found, no such run folder or file (give {ACCEPTED})")
-    if _is_npy(npz_path):  # np.load gives an array, not an archive: say so before read_npz trips on it
-        raise KhepmjError(f"{npz_path}: an .npy array, not a controller (give {ACCEPTED})")
-    arrays = read_npz(npz_path, "a controller .npz (key 'genome') nor a tree.npz")
+    arrays = read_npz(npz_path, ACCEPTED)
     if is_tree_file(arrays):
         tree = load_tree(npz_path)
         config = dict(config)
@@ -89,14 +87,6 @@ def _run_config(folder: Path) -> dict:
     data = read_yaml(path)
     configs.build(configs.merge(configs.load()[1], data), str(path))
     return data
-
-
-def _is_npy(path: Path) -> bool:
-    try:
-        with open(path, "rb") as f:
-            return f.read(6) == b"\x93NUMPY"
-    except OSError:
-        return False  # read_npz says why it cannot be read
 
 
 def test_config(loaded: Loaded, arenas=None, model: str | None = None):

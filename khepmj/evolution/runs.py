@@ -16,7 +16,6 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from khepmj import config as config_module
 from khepmj import files
 from khepmj.errors import KhepmjError
 from khepmj.evolution.coevolution import LOG_COLUMNS, Generation, State, initial_state
@@ -98,7 +97,7 @@ class RunDir:
     def config(self, whole: bool = False) -> dict:
         """config.yaml as a dict; whole: it must hold every section RunDir.create writes (to resume a run;
         a hand-made folder for evaluate or render may hold only some)."""
-        data = config_module.read_yaml(self.path / CONFIG)
+        data = files.read_yaml(self.path / CONFIG)
         missing = [k for k in CONFIG_SECTIONS if k not in data] if whole else []
         if missing:
             raise KhepmjError(f"{self.path / CONFIG}: has no {', '.join(missing)} (every run's config.yaml holds "

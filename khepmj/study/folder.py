@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from khepmj import config
+from khepmj import config, files
 from khepmj.errors import KhepmjError
 from khepmj.evolution.runs import atomic_write
 
@@ -98,7 +98,7 @@ def parse_sets(assignments, where: str = "--set") -> dict:
 
 
 def read_study_file(path: Path) -> dict:
-    data = config.read_yaml(path, "study file")
+    data = files.read_yaml(path, "study file")
     for key in data:
         if key not in FILE_KEYS:
             raise KhepmjError(f"study file {path}: unknown key '{key}' (accepted: {', '.join(FILE_KEYS)})")
