@@ -238,3 +238,18 @@ def test_a_name_is_looked_up_in_ks_worlds(tmp_path):
     assert res.returncode == 2 and "KHEPMJ_KS_WORLDS is not set" in res.stderr
     assert not (tmp_path / "n.xml").exists()
     assert "KHEPMJ_KS_WORLDS" in _script("--help").stdout
+
+
+def test_a_refused_arena_takes_back_the_folders_made_for_it(monkeypatch, tmp_path):
+    # World's check after conversion is the last guard (the importer's own checks come first): forced to
+    # refuse here, the folders made for --out go with the arena, and the one that was there stays
+    from khepmj.cli import import_world
+
+    def refuse(path, **kw):
+        raise KhepmjError(f"{path}: refused for the test")
+
+    monkeypatch.setattr("khepmj.world.world.World", refuse)
+    out = tmp_path / "new" / "deeper" / "a.xml"
+    with pytest.raises(KhepmjError, match="the imported arena is refused"):
+        import_world.main([str(_world("lamp")), "--out", str(out)])
+    assert list(tmp_path.iterdir()) == []

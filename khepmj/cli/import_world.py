@@ -54,7 +54,13 @@ def main(argv: list[str] | None = None) -> int:
     warning = conv.warning(source)
     if warning:
         print(f"warning: {warning}", file=sys.stderr)
-    _write_checked(conv.xml, make_parent(args.out), source)
+    made = [a for a in args.out.parents if not a.exists()]  # innermost first
+    try:
+        _write_checked(conv.xml, make_parent(args.out), source)
+    except KhepmjError:
+        for folder in made:  # the folders made for it go again with the refused arena
+            folder.rmdir()
+        raise
     gx, gy = conv.lamps_mm[0]
     print(f"wrote {args.out}: {conv.n_walls} wall bricks, {conv.n_bricks} other bricks, "
           f"{conv.n_corks} corks, {len(conv.lamps_mm)} lamp(s), the goal at ({gx:g}, {gy:g}) mm; "
