@@ -156,6 +156,7 @@ def test_demo_preset_help_says_the_method_is_the_configs():
     ("arena: 5", "'arena' must be an arena file or name"),
     ("seeds: -5", "'seeds' = -5"),  # named though --seeds replaces it
     ("test_seed: x", "'test_seed' must be a non-negative integer"),
+    ("set: {robots.selection_rate: .nan}", "'set.robots.selection_rate' = nan is not a finite number"),
 ])
 def test_study_file_values(text, want, tmp_path):
     path = tmp_path / "s.yaml"

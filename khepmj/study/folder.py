@@ -131,6 +131,7 @@ def check_file_values(data: dict, source: str) -> None:
     want("set", lambda v: isinstance(v, dict), "a mapping of config keys to values (robots.population: 50)")
     if data.get("set"):
         parse_sets(data["set"], f"{source}: 'set'")
+        config.check_finite(data["set"], source, "set")  # named here, not later as a run config's --set
 
 
 def load_definition(root: Path) -> Definition:
