@@ -18,7 +18,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from khepmj.cli.common import json_output, refuse_existing, run
+from khepmj.cli.common import json_output, make_parent, refuse_existing, run
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -92,7 +92,7 @@ def main() -> int:
         print(f"{name:32s} {r['wall_control_steps_per_s']:12,.0f} wall  {r['cpu_control_steps_per_s']:12,.0f} per CPU s"
               f"  ({r['loop']}, final distances sum {r['checksum']:.6f})")
     if args.json:
-        args.json.write_text(json.dumps(res, indent=1))
+        make_parent(args.json).write_text(json.dumps(res, indent=1))
     return 0
 
 

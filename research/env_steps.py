@@ -20,7 +20,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli.common import json_output, refuse_existing, run  # noqa: E402
+from khepmj.cli.common import json_output, make_parent, refuse_existing, run  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 from khepmj.world.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
@@ -89,7 +89,7 @@ def main(argv=None):
     print(f"{args.run}: {len(per_generation)} generations, {counted['steps']:,} control steps; "
           f"marks not reached: {marks}")
     if args.json:
-        args.json.write_text(json.dumps(res, indent=1))
+        make_parent(args.json).write_text(json.dumps(res, indent=1))
     return 0
 
 

@@ -35,7 +35,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli.common import json_output, refuse_existing, run  # noqa: E402
+from khepmj.cli.common import json_output, make_parent, refuse_existing, run  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 
 MODELS = ("wheeled", "planar")  # the two compared unless --models names others
@@ -195,7 +195,7 @@ def main(argv=None) -> int:
                   f"{cell['means_within_each_others_95_interval']}")
     if args.json:
         given = vars(args) | {"json": str(args.json), "studies": [str(p) for p in args.studies or []]}
-        args.json.write_text(json.dumps({"args": given, "rows": rows,
+        make_parent(args.json).write_text(json.dumps({"args": given, "rows": rows,
                                          "summary": summary, "date": time.strftime("%Y-%m-%d")}, indent=1))
     return 0
 

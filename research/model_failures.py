@@ -49,7 +49,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
 
-from khepmj.cli.common import json_output, refuse_existing, run, settings  # noqa: E402
+from khepmj.cli.common import json_output, make_parent, refuse_existing, run, settings  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 from khepmj.world.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
@@ -444,7 +444,7 @@ def main(argv=None):
     if args.study is None:
         rows = variants(args.variant)
         if args.json:
-            args.json.write_text(json.dumps({"back_angles_deg": list(BACK_ANGLES_DEG), "noise": False,
+            make_parent(args.json).write_text(json.dumps({"back_angles_deg": list(BACK_ANGLES_DEG), "noise": False,
                                              "variants": rows}, indent=1) + "\n")
         return 0
     from khepmj.sim.protocol import test_jobs
@@ -496,7 +496,8 @@ def main(argv=None):
         for a, b in PAIRS))
     changed = variants(args.variant)
     if args.json:
-        args.json.write_text(json.dumps({"study": str(args.study), "method": args.method, "arena": args.arena,
+        make_parent(args.json).write_text(json.dumps({
+                                         "study": str(args.study), "method": args.method, "arena": args.arena,
                                          "noise": False, "trials": 1, "cells": rows, "median": summary,
                                          "back_angles_deg": list(BACK_ANGLES_DEG), "backed_settles_deg": back,
                                          "backed_contact": bounce, "parting": parted, "stuck_with_noise": noisy,

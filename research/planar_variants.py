@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import numpy as np  # noqa: E402
 from model_failures import action_ctrl, best_controllers, place  # noqa: E402  # research/model_failures.py, beside this one
 
-from khepmj.cli.common import json_output, refuse_existing, run, settings  # noqa: E402
+from khepmj.cli.common import json_output, make_parent, refuse_existing, run, settings  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 
 INF = float("inf")
@@ -170,7 +170,8 @@ def main(argv=None):
             print(f"{label}: mean success {row['mean']:.3f} over {len(genomes)} controllers {row['rates']}; from "
                   f"rest {row['from_rest']}", flush=True)
     if args.json:
-        args.json.write_text(json.dumps({"study": str(args.study), "method": args.method, "arena": args.arena,
+        make_parent(args.json).write_text(json.dumps({
+                                         "study": str(args.study), "method": args.method, "arena": args.arena,
                                          "trials": args.trials, "noise": True, "test_seed": 0,
                                          "cells": [name for name, _ in cells], "variants": rows}, indent=1) + "\n")
     return 0

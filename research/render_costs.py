@@ -73,7 +73,7 @@ def main() -> int:
             r.close()
     view.close()
     if args.json:
-        args.json.write_text(json.dumps({
+        cli.make_parent(args.json).write_text(json.dumps({
             "date": datetime.date.today().isoformat(), "command": "python " + " ".join(sys.argv), "gl": backend,
             "cpus": os.cpu_count(), "load_average_before": [round(v, 2) for v in load],
             "load_average_after": [round(v, 2) for v in os.getloadavg()], "frames": args.frames, "rows": rows},

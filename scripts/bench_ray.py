@@ -148,7 +148,7 @@ def main() -> int:
     for b, r in res["one_thread_control_steps_per_s_by_batch"].items():
         print(f"one thread, batch of {b} jobs: {r:,.0f} steps/s")
     if args.json:
-        args.json.write_text(json.dumps(res, indent=2) + "\n")
+        cli.make_parent(args.json).write_text(json.dumps(res, indent=2) + "\n")
         print(f"wrote {args.json}")
     return 0
 

@@ -87,7 +87,7 @@ def main() -> int:
               f"{figures['write_video_overlay_ms']:.1f} ms per frame ({n} frames of a 2000-step run, "
               "simulation and H.264 included)")
     if args.json:
-        args.json.write_text(json.dumps({
+        cli.make_parent(args.json).write_text(json.dumps({
             "date": datetime.date.today().isoformat(), "command": "python " + " ".join(sys.argv),
             "gl": backend, "cpus": os.cpu_count(), "load_average_before": [round(v, 2) for v in load],
             "load_average_after": [round(v, 2) for v in os.getloadavg()], "frames": args.frames,
