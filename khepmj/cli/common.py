@@ -70,11 +70,17 @@ def refuse_existing(outputs: list[tuple[str, object]], force: bool) -> None:
         path = Path(path)
         if path.is_dir():
             raise KhepmjError(f"{option} {path}: is a folder, not a file: give a file name")
-        above = next((a for a in path.parents if os.path.lexists(a)), None)
-        if above is not None and not above.is_dir():
-            raise KhepmjError(f"{option} {path}: {above} is a file, not a folder")
+        refuse_under_file(option, path)
         if os.path.lexists(path) and not force:
             raise KhepmjError(f"{option} {path}: exists; pass --force to replace it")
+
+
+def refuse_under_file(option: str, path) -> None:
+    """An output (file or folder) whose nearest existing path above is a file: no folder can be made there,
+    so it is refused before the work rather than after."""
+    above = next((a for a in Path(path).parents if os.path.lexists(a)), None)
+    if above is not None and not above.is_dir():
+        raise KhepmjError(f"{option} {path}: {above} is a file, not a folder")
 
 
 def make_parent(path) -> Path:

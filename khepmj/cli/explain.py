@@ -15,7 +15,7 @@ import json
 import time
 from pathlib import Path
 
-from khepmj.cli.common import non_negative_int, positive_int
+from khepmj.cli.common import non_negative_int, positive_int, refuse_under_file
 from khepmj.cli.common import parser as cli_parser
 from khepmj.world.motion import ROBOT_MODEL_NAMES
 
@@ -58,9 +58,7 @@ def main(argv=None) -> int:
     out = args.out or Path("explain") / (args.source.stem if args.source.is_file() else args.source.resolve().name)
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise KhepmjError(f"--out {out} already exists and is not empty: choose another folder")
-    above = next((a for a in out.parents if a.exists()), None)
-    if above is not None and not above.is_dir():  # else minutes of distilling, then no folder to write
-        raise KhepmjError(f"--out {out}: {above} is a file, not a folder")
+    refuse_under_file("--out", out)  # else minutes of distilling, then no folder to write
 
     from khepmj import explain
     from khepmj.sim.from_config import evaluator_for

@@ -12,6 +12,7 @@ import re
 from pathlib import Path
 
 from khepmj.cli.common import parser as cli_parser
+from khepmj.cli.common import refuse_under_file
 from khepmj.errors import KhepmjError
 from khepmj.world.motion import ROBOT_MODEL_NAMES
 
@@ -84,9 +85,7 @@ def check_out(out: Path, settings: dict) -> None:
     resumes): anything else (an evolution run, a study, a file) is refused before anything is written there."""
     import json
 
-    above = next((a for a in out.parents if a.exists()), None)
-    if above is not None and not above.is_dir():
-        raise KhepmjError(f"--out {out}: {above} is a file, not a folder")
+    refuse_under_file("--out", out)
     if not out.exists():
         return
     if not out.is_dir():
