@@ -4,7 +4,8 @@
 # fixed before any of its runs). Each line is a resumable study command (a finished cell is skipped,
 # a stopped one continues from its checkpoint, the study's fingerprint is checked at each resume), so
 # the script may be killed at any moment and started again. Run it from a worktree pinned at one
-# commit, with its own venv, so that work on main cannot disturb a running cell (docs/STUDY.md):
+# commit, with its own venv, so that work on main cannot disturb a running cell (docs/STUDY.md);
+# research/layout_study_worktree.sh does all of this, on a fresh machine too. By hand:
 #   git worktree add --detach ../study-wt HEAD && cd ../study-wt && python3 -m venv .venv
 #   .venv/bin/pip install -e . && PYTHON=.venv/bin/python nohup bash research/layout_study.sh > layout_study.log 2>&1 &
 # then, from main, bring the finished cells over and commit them:
