@@ -9,7 +9,6 @@ so that the machine's load hits all alike; the figures are medians over rounds.
     python research/bench_commits.py a2b1a52 --model planar  # the tree's planar model (old revisions: wheeled)
 """
 
-import argparse
 import json
 import os
 import statistics
@@ -18,7 +17,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from khepmj.cli.common import json_output, make_parent, refuse_existing, run
+from khepmj.cli.common import HelpFormatter, Parser, json_output, make_parent, refuse_existing, run
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -61,7 +60,7 @@ def measure(tree: Path, args, threads: int) -> dict:
 
 
 def main() -> int:
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = Parser(description=__doc__, formatter_class=HelpFormatter)
     p.add_argument("revisions", nargs="+", help="git revisions to time against the working tree")
     p.add_argument("--model", default="wheeled", choices=["wheeled", "planar"])
     p.add_argument("--batch", type=int, default=600)

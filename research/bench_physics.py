@@ -13,7 +13,6 @@ robot's massless visual geoms (with `nosensor`, what the native loop runs).
     python research/bench_physics.py --model planar base speed speed+nosensor speed+nocontact
 """
 
-import argparse
 import statistics
 import sys
 import time
@@ -23,6 +22,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
+
+from khepmj.cli.common import HelpFormatter, Parser, run  # noqa: E402
 
 D = mujoco.mjtDisableBit
 FLAGS = {"nosensor": D.mjDSBL_SENSOR, "nomidphase": D.mjDSBL_MIDPHASE, "noisland": D.mjDSBL_ISLAND,
@@ -87,7 +88,7 @@ def main() -> int:
     from khepmj.cli import bench
     from khepmj.world.world import World
 
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = Parser(description=__doc__, formatter_class=HelpFormatter)
     p.add_argument("variants", nargs="*", default=VARIANTS, help="'+'-joined parts")
     p.add_argument("--model", default="wheeled", choices=["wheeled", "planar"])
     p.add_argument("--batch", type=int, default=200)
@@ -126,4 +127,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run(main)

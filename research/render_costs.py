@@ -10,7 +10,6 @@ drawing) and of mjr_readPixels (where Mesa's llvmpipe draws, resolves the sample
 colours alone and the colours with depth.
 """
 
-import argparse
 import datetime
 import json
 import os
@@ -37,7 +36,7 @@ def _renderer(model: mujoco.MjModel, size: int, samples: int) -> mujoco.Renderer
 
 
 def main() -> int:
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = cli.Parser(description=__doc__, formatter_class=cli.HelpFormatter)
     p.add_argument("--frames", type=int, default=20)
     cli.json_output(p, "also write the figures here")
     args = p.parse_args()
