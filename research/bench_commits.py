@@ -17,7 +17,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from khepmj.cli.common import HelpFormatter, Parser, json_output, make_parent, refuse_existing, run
+from khepmj.cli.common import Parser, json_output, make_parent, refuse_existing, run
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -60,7 +60,7 @@ def measure(tree: Path, args, threads: int) -> dict:
 
 
 def main() -> int:
-    p = Parser(description=__doc__, formatter_class=HelpFormatter)
+    p = Parser(description=__doc__)
     p.add_argument("revisions", nargs="+", help="git revisions to time against the working tree")
     p.add_argument("--model", default="wheeled", choices=["wheeled", "planar"])
     p.add_argument("--batch", type=int, default=600)

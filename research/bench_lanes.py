@@ -18,7 +18,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from khepmj.cli.common import HelpFormatter, Parser, run  # noqa: E402
+from khepmj.cli.common import Parser, run  # noqa: E402
 
 
 def lane(cell: str, threads: int, trials: int, start: float) -> float:
@@ -48,7 +48,7 @@ def spawn(cell: str, threads: int, trials: int, start: float) -> subprocess.Pope
 
 
 def main(argv=None):
-    p = Parser(description=__doc__, formatter_class=HelpFormatter)
+    p = Parser(description=__doc__)
     p.add_argument("cell", help="a study cell (or run folder) with best.npz, on arena/paper.xml")
     p.add_argument("--rounds", type=int, default=3)
     p.add_argument("--trials", type=int, default=10, help="trials in all (even: the two processes take half each)")

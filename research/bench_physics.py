@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
-from khepmj.cli.common import HelpFormatter, Parser, run  # noqa: E402
+from khepmj.cli.common import Parser, run  # noqa: E402
 
 D = mujoco.mjtDisableBit
 FLAGS = {"nosensor": D.mjDSBL_SENSOR, "nomidphase": D.mjDSBL_MIDPHASE, "noisland": D.mjDSBL_ISLAND,
@@ -88,7 +88,7 @@ def main() -> int:
     from khepmj.cli import bench
     from khepmj.world.world import World
 
-    p = Parser(description=__doc__, formatter_class=HelpFormatter)
+    p = Parser(description=__doc__)
     p.add_argument("variants", nargs="*", default=VARIANTS, help="'+'-joined parts")
     p.add_argument("--model", default="wheeled", choices=["wheeled", "planar"])
     p.add_argument("--batch", type=int, default=200)

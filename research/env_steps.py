@@ -19,13 +19,13 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli.common import HelpFormatter, Parser, json_output, make_parent, refuse_existing, run  # noqa: E402
+from khepmj.cli.common import Parser, json_output, make_parent, refuse_existing, run  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 from khepmj.world.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
 
 def main(argv=None):
-    p = Parser(description=__doc__, formatter_class=HelpFormatter)
+    p = Parser(description=__doc__)
     p.add_argument("run", type=Path, help="a run (or study cell) folder with config.yaml and log.csv")
     p.add_argument("--marks", nargs="*", default=["5M", "20M"], help="environment-step marks to score the best at")
     p.add_argument("--trials", type=int, default=10)

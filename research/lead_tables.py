@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # run as a script, research/ is first on the path, not the checkout
     sys.path.insert(0, str(ROOT))
 
-from khepmj.cli.common import HelpFormatter, Parser, run  # noqa: E402  (first: it quietens the headless GLFW warning)
+from khepmj.cli.common import Parser, run  # noqa: E402  (first: it quietens the headless GLFW warning)
 from khepmj.errors import KhepmjError  # noqa: E402
 from khepmj.study.folder import cell_name, load_definition, on_calibrated_layout, read_json  # noqa: E402
 from khepmj.study.paper_results import NAMES, PAPER  # noqa: E402
@@ -232,7 +232,7 @@ def rewrite(page: Path, root: Path) -> bool:
 
 
 def main(argv=None):
-    p = Parser(description=__doc__, formatter_class=HelpFormatter)
+    p = Parser(description=__doc__)
     p.add_argument("--page", type=Path, default=ROOT / "docs/REPRODUCTION.md")
     p.add_argument("--check", action="store_true", help="only say whether the page is up to date")
     args = p.parse_args(argv)

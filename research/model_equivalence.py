@@ -34,7 +34,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from khepmj.cli.common import HelpFormatter, Parser, json_output, make_parent, refuse_existing, run  # noqa: E402
+from khepmj.cli.common import Parser, json_output, make_parent, refuse_existing, run  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 
 MODELS = ("wheeled", "planar")  # the two compared unless --models names others
@@ -140,7 +140,7 @@ def model_pair(names: list[str]) -> tuple[str, str]:
 
 
 def main(argv=None) -> int:
-    p = Parser(description=__doc__, formatter_class=HelpFormatter)
+    p = Parser(description=__doc__)
     p.add_argument("--methods", type=int, nargs="+", default=[2, 8])
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",

@@ -48,7 +48,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
 
-from khepmj.cli.common import HelpFormatter, Parser, json_output, make_parent, refuse_existing, run, settings  # noqa: E402
+from khepmj.cli.common import Parser, json_output, make_parent, refuse_existing, run, settings  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 from khepmj.world.motion import ROBOT_MODEL_NAMES  # noqa: E402
 
@@ -95,7 +95,7 @@ VARIANTS = {
 
 
 def parse(argv=None):
-    p = Parser(description=__doc__, formatter_class=HelpFormatter)
+    p = Parser(description=__doc__)
     p.add_argument("study", type=Path, nargs="?",
                    help="a study folder (its cells' best.npz are tested); without one, only --variant")
     p.add_argument("--method", type=int, default=2, help="the method whose cells are tested (default 2)")

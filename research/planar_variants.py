@@ -22,7 +22,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import numpy as np  # noqa: E402
 from model_failures import action_ctrl, best_controllers, place  # noqa: E402  # research/model_failures.py, beside this one
 
-from khepmj.cli.common import HelpFormatter, Parser, json_output, make_parent, refuse_existing, run, settings  # noqa: E402
+from khepmj.cli.common import Parser, json_output, make_parent, refuse_existing, run, settings  # noqa: E402
 from khepmj.errors import KhepmjError  # noqa: E402
 
 INF = float("inf")
@@ -48,7 +48,7 @@ FLAGS = ("chassis_stiff", "wheel_spheres", "implicit")  # 0 or 1, nothing betwee
 
 
 def parse(argv=None):
-    p = Parser(description=__doc__, formatter_class=HelpFormatter)
+    p = Parser(description=__doc__)
     p.add_argument("study", type=Path, help="a study folder (its cells' best.npz are tested)")
     p.add_argument("--method", type=int, default=2, help="the method whose cells are tested (default 2)")
     p.add_argument("--arena", default="paper", help="the arena of the success test (default paper)")

@@ -36,7 +36,7 @@ def _renderer(model: mujoco.MjModel, size: int, samples: int) -> mujoco.Renderer
 
 
 def main() -> int:
-    p = cli.Parser(description=__doc__, formatter_class=cli.HelpFormatter)
+    p = cli.Parser(description=__doc__)
     p.add_argument("--frames", type=int, default=20)
     cli.json_output(p, "also write the figures here")
     args = p.parse_args()

@@ -59,7 +59,7 @@ def small_batch_rate(world, genomes, jobs, batch: int, steps: int) -> float:
 
 
 def main() -> int:
-    p = cli.Parser(description=__doc__, formatter_class=cli.HelpFormatter)
+    p = cli.Parser(description=__doc__)
     p.add_argument("--arena", default="paper")
     p.add_argument("--jobs", type=int, default=660, help="jobs per generation (660: methods 6-8)")
     p.add_argument("--genomes", type=int, default=100)

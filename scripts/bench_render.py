@@ -36,7 +36,7 @@ def _ms(fn, *args) -> float:
 
 
 def main() -> int:
-    p = cli.Parser(description=__doc__, formatter_class=cli.HelpFormatter)
+    p = cli.Parser(description=__doc__)
     p.add_argument("--frames", type=int, default=50)
     p.add_argument("--sizes", nargs="+", default=["480x480", "320x240"])
     cli.json_output(p)

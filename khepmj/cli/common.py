@@ -27,7 +27,11 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
 
 class Parser(argparse.ArgumentParser):
     """argparse's, but a mistake on the command line is one line and exit 2, like every other mistake
-    (argparse's own prints the whole usage first)."""
+    (argparse's own prints the whole usage first); --help shows the description as written and the
+    defaults (HelpFormatter)."""
+
+    def __init__(self, *args, formatter_class=HelpFormatter, **kwargs):
+        super().__init__(*args, formatter_class=formatter_class, **kwargs)
 
     def error(self, message: str):
         raise KhepmjError(f"{self.prog}: {message} (see {self.prog} --help)")
@@ -35,7 +39,7 @@ class Parser(argparse.ArgumentParser):
 
 def parser(command: str, doc: str | None) -> argparse.ArgumentParser:
     """A subcommand's parser: `khepmj COMMAND`, its module's docstring as the description."""
-    return Parser(prog=f"khepmj {command}", description=doc, formatter_class=HelpFormatter)
+    return Parser(prog=f"khepmj {command}", description=doc)
 
 
 def whole_number(least: int):
