@@ -36,6 +36,8 @@ done
 if pgrep -f "bash research/layout_study.sh" > /dev/null; then
   echo "layout_study.sh runs already"
 else
-  (cd "$wt" && PYTHON=.venv/bin/python nohup bash research/layout_study.sh >> layout_study.log 2>&1 &)
+  # only the study goes to the background, its output to the log: a backgrounded `cd && ...` list
+  # would keep a subshell holding this script's stdout, so a caller piping it waited for the study
+  (cd "$wt" && { PYTHON=.venv/bin/python setsid nohup bash research/layout_study.sh < /dev/null >> layout_study.log 2>&1 & })
   echo "started: tail -f $wt/layout_study.log"
 fi
