@@ -6,7 +6,6 @@ the key naming what is resampled (a method, a claim), so an interval never chang
 other methods join the study.
 """
 
-import itertools
 import math
 
 import numpy as np
@@ -68,18 +67,26 @@ def mann_whitney_greater(x, y) -> tuple[float, float, str]:
     return u, 0.5 * math.erfc(z / math.sqrt(2.0)), "normal"
 
 
-EXACT_ARRANGEMENTS = 200_000  # C(20, 10) = 184,756: two samples of 10 stay exact (~0.2 s)
+# C(20, 10) = 184,756: two samples of 10 stay exact. The count below costs microseconds at any size; the bound
+# stays where it was set, so that larger samples keep the normal approximation every committed report used
+EXACT_ARRANGEMENTS = 200_000
 
 
 def _exact_tail_with_ties(both: np.ndarray, n1: int, u: float) -> float:
     """P(U >= u) over every way of taking n1 of the pooled values as x (U of a split is the sum of its
-    midranks less n1 (n1 + 1) / 2; twice the midranks are whole numbers, so the comparison is exact)."""
+    midranks less n1 (n1 + 1) / 2; twice the midranks are whole numbers, so the comparison is exact).
+    The splits are counted, not listed: ways[k, s] is how many k of the values seen so far have twice-ranks
+    summing to s (a subset-sum table; whole numbers, exact)."""
     less = (both[:, None] > both[None, :]).sum(axis=1)
     equal = (both[:, None] == both[None, :]).sum(axis=1)
-    twice_rank = 2 * less + equal + 1
-    splits = np.array(list(itertools.combinations(range(len(both)), n1)), dtype=np.intp)
-    twice_u = twice_rank[splits].sum(axis=1) - n1 * (n1 + 1)
-    return float((twice_u >= round(2 * u)).mean())
+    twice_rank = (2 * less + equal + 1).astype(np.int64)
+    top = int(twice_rank.sum())
+    ways = np.zeros((n1 + 1, top + 1), dtype=np.int64)
+    ways[0, 0] = 1
+    for r in twice_rank:  # each value either joins a subset (size + 1, sum + r) or not
+        ways[1:, r:] += ways[:-1, :top + 1 - r].copy()
+    at_least = round(2 * u) + n1 * (n1 + 1)  # twice U >= twice u
+    return int(ways[n1, max(at_least, 0):].sum()) / math.comb(len(both), n1)
 
 
 def detectable_difference(x, y, alpha: float = 0.05, power: float = 0.8, draws: int = 4000) -> float:
