@@ -152,6 +152,8 @@ def test_cma_es_learns_from_a_fixed_start(empty_world):
     than in the first 10, in at least 2 of 3 seeds (one seed of so small a run may stall)."""
     learned = 0
     for seed in (0, 1, 2):
+        if learned == 2:
+            break  # two of three already: the third cannot change the verdict
         cfg, _ = config.load(1, overrides=["robots.optimizer=cma", f"seed={seed}", "generations=40"], preset="quick")
         ev = cfg.evaluation
         backend = LocalBackend(SimulatorSettings(str(empty_world.arena_path), ev.max_steps, ev.goal_radius_mm,

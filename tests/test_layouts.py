@@ -166,8 +166,7 @@ def test_an_arena_list_with_one_that_fails_is_one_line(tmp_path):
     assert "nowhere" in line
 
 
-def test_two_arenas_on_ray_are_the_local_answer(rng):
-    ray = pytest.importorskip("ray")
+def test_two_arenas_on_ray_are_the_local_answer(rng, local_ray):
     from khepmj.backends.local import LocalBackend, SimulatorSettings
     from khepmj.backends.ray import RayBackend
     from khepmj.world.world import World
@@ -181,12 +180,9 @@ def test_two_arenas_on_ray_are_the_local_answer(rng):
     local = LocalBackend(settings, threads=1, world=worlds)
     want = local.evaluate(genomes, jobs)
     local.close()
-    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)
-    try:
-        with RayBackend(settings, num_actors=2) as backend:
-            got = backend.evaluate(genomes, jobs)
-    finally:
-        ray.shutdown()
+    local_ray()
+    with RayBackend(settings, num_actors=2) as backend:  # joins the session's Ray (this process holds it)
+        got = backend.evaluate(genomes, jobs)
     np.testing.assert_array_equal(got.final_distance_mm, want.final_distance_mm)
     np.testing.assert_array_equal(got.steps, want.steps)
 

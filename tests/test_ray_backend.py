@@ -24,13 +24,6 @@ SETTINGS = SimulatorSettings("corner", max_steps=100)
 
 
 @pytest.fixture(scope="module")
-def local_ray():
-    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)  # never a cluster
-    yield
-    ray.shutdown()
-
-
-@pytest.fixture(scope="module")
 def workload(corner_world):
     rng = np.random.default_rng(7)
     genomes = rng.normal(0, 1, (40, GENOME_LENGTH))
@@ -50,12 +43,6 @@ def expected(workload, corner_world):
     return out
 
 
-@pytest.fixture(scope="module")
-def backend(local_ray):
-    with RayBackend(SETTINGS, chunks_per_actor=3) as b:  # several chunks per actor, for the kill tests
-        yield b
-
-
 def assert_same(a, b):
     np.testing.assert_array_equal(a.final_distance_mm, b.final_distance_mm)
     np.testing.assert_array_equal(a.steps, b.steps)
@@ -63,51 +50,57 @@ def assert_same(a, b):
     assert a.max_steps == b.max_steps
 
 
-def test_same_outcomes_as_local(backend, workload, expected):
-    assert backend.num_actors == 2, "2 CPUs / 1 thread per actor"
-    chunks = backend.chunks(len(workload[1]))
-    assert len(chunks) == 6 and sorted(np.concatenate(chunks).tolist()) == list(range(200))
-    assert_same(backend.evaluate(*workload), expected)
-    genomes, jobs = workload
-    part = backend.evaluate(genomes, jobs.take(slice(5, 9)))  # fewer jobs than chunks
-    np.testing.assert_array_equal(part.final_distance_mm, expected.final_distance_mm[5:9])
-    assert len(backend.evaluate(genomes, jobs.take(slice(0, 0)))) == 0
+class TestOneBackend:
+    """One backend of 2 actors for these tests (the kills count its restarts); it closes after the last of
+    them, so that later tests find the session's Ray idle."""
 
+    @pytest.fixture(scope="class")
+    def backend(self, local_ray):
+        local_ray()
+        with RayBackend(SETTINGS, chunks_per_actor=3) as b:  # several chunks per actor, for the kill tests
+            yield b
 
-def test_actor_dies_mid_call(backend, workload, expected):
-    before = backend.restarts
-    ray.get(backend.actors[0].exit_on_chunk.remote(2))  # its second chunk of this call kills it
-    assert_same(backend.evaluate(*workload), expected)
-    assert backend.restarts == before + 1
+    def test_same_outcomes_as_local(self, backend, workload, expected):
+        assert backend.num_actors == 2, "2 CPUs / 1 thread per actor"
+        chunks = backend.chunks(len(workload[1]))
+        assert len(chunks) == 6 and sorted(np.concatenate(chunks).tolist()) == list(range(200))
+        assert_same(backend.evaluate(*workload), expected)
+        genomes, jobs = workload
+        part = backend.evaluate(genomes, jobs.take(slice(5, 9)))  # fewer jobs than chunks
+        np.testing.assert_array_equal(part.final_distance_mm, expected.final_distance_mm[5:9])
+        assert len(backend.evaluate(genomes, jobs.take(slice(0, 0)))) == 0
 
+    def test_actor_dies_mid_call(self, backend, workload, expected):
+        before = backend.restarts
+        ray.get(backend.actors[0].exit_on_chunk.remote(2))  # its second chunk of this call kills it
+        assert_same(backend.evaluate(*workload), expected)
+        assert backend.restarts == before + 1
 
-def test_actor_killed_between_calls(backend, workload, expected):
-    before = backend.restarts
-    ray.kill(backend.actors[1])
-    assert_same(backend.evaluate(*workload), expected)
-    assert backend.restarts == before + 1
+    def test_actor_killed_between_calls(self, backend, workload, expected):
+        before = backend.restarts
+        ray.kill(backend.actors[1])
+        assert_same(backend.evaluate(*workload), expected)
+        assert backend.restarts == before + 1
 
+    def test_actor_killed_from_another_thread(self, backend, workload, expected):
+        genomes, jobs = workload
+        many = Jobs.concatenate([jobs] * 10)  # about 2 s of work: the kill at 0.5 s lands in the first chunk
+        before, victim = backend.restarts, backend.actors[0]
+        killer = threading.Timer(0.5, ray.kill, (victim,))
+        killer.start()
+        out = backend.evaluate(genomes, many)
+        killer.join()
+        assert backend.restarts == before + 1 and victim not in backend.actors
+        for k in range(10):
+            part = slice(200 * k, 200 * (k + 1))
+            np.testing.assert_array_equal(out.final_distance_mm[part], expected.final_distance_mm)
+            np.testing.assert_array_equal(out.steps[part], expected.steps)
 
-def test_actor_killed_from_another_thread(backend, workload, expected):
-    genomes, jobs = workload
-    many = Jobs.concatenate([jobs] * 10)  # about 2 s of work: the kill at 0.5 s lands in the first chunk
-    before, victim = backend.restarts, backend.actors[0]
-    killer = threading.Timer(0.5, ray.kill, (victim,))
-    killer.start()
-    out = backend.evaluate(genomes, many)
-    killer.join()
-    assert backend.restarts == before + 1 and victim not in backend.actors
-    for k in range(10):
-        part = slice(200 * k, 200 * (k + 1))
-        np.testing.assert_array_equal(out.final_distance_mm[part], expected.final_distance_mm)
-        np.testing.assert_array_equal(out.steps[part], expected.steps)
-
-
-def test_actor_error_is_the_users_one_line(backend, workload):
-    genomes, jobs = workload
-    with pytest.raises(KhepmjError, match="out of range") as info:
-        backend.evaluate(genomes[:3], jobs)
-    assert "\n" not in str(info.value)
+    def test_actor_error_is_the_users_one_line(self, backend, workload):
+        genomes, jobs = workload
+        with pytest.raises(KhepmjError, match="out of range") as info:
+            backend.evaluate(genomes[:3], jobs)
+        assert "\n" not in str(info.value)
 
 
 def test_unreachable_address_fails_fast():
@@ -133,14 +126,17 @@ def _log_rows(path: Path) -> list[dict]:
     return rows
 
 
-@pytest.mark.parametrize("method", [6, 11])  # 11: method 8's patterns with CMA-ES robots
-def test_coevolve_same_log_on_ray(tmp_path, method):
+@pytest.mark.parametrize("method, joins", [(6, False), (11, True)])  # 11: method 8's patterns with CMA-ES robots
+def test_coevolve_same_log_on_ray(tmp_path, local_ray, method, joins):
+    """Method 6 starts a Ray of its own, as on a laptop; method 11 joins a running one at --ray-address, as on a
+    cluster (the session's Ray, idle)."""
     logs = {}
     env = {k: v for k, v in os.environ.items() if k != "RAY_ADDRESS"}
+    joining = ["--ray-address", local_ray()] if joins else []
     for name in ("local", "ray"):
         out = tmp_path / name
         cmd = [sys.executable, str(COEVOLVE), "--method", str(method), "--preset", "quick", "--generations", "2",
-               "--seed", "3", "--out", str(out), "--backend", name, *TINY]
+               "--seed", "3", "--out", str(out), "--backend", name, *(joining if name == "ray" else []), *TINY]
         proc = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=240)
         assert proc.returncode == 0, proc.stderr[-2000:]
         logs[name] = _log_rows(out / "log.csv")

@@ -38,9 +38,10 @@ def test_the_installed_wheel_works_outside_the_checkout(tmp_path):
     env = tmp_path / "venv"
     # the dependencies (mujoco, dm-control, gymnasium, ...) come from this interpreter's site-packages;
     # khepmj itself only from the wheel
-    venv.create(env, system_site_packages=True, with_pip=True)
+    venv.create(env, system_site_packages=True)  # no pip of its own (ensurepip costs 5 s): this one installs
     py, khepmj_cmd = env / "bin" / "python", env / "bin" / "khepmj"
-    sh([py, "-m", "pip", "install", "-q", "--no-deps", "--force-reinstall", wheel], tmp_path)
+    sh([sys.executable, "-m", "pip", "--python", py, "install", "-q", "--no-deps", "--force-reinstall", wheel],
+       tmp_path)
     work = tmp_path / "empty"
     work.mkdir()
     sh([khepmj_cmd, "evolve", "--method", "2", "--preset", "quick", "--generations", "2", "--out", "X",
