@@ -44,7 +44,7 @@ def mann_whitney_greater(x, y) -> tuple[float, float, str]:
     """One-sided Mann-Whitney U test of "x tends to be larger than y": (U of x, p-value, method).
 
     Exact (the permutation distribution of U) when no value is tied; with ties, exact too where the
-    arrangements of the pooled values number at most EXACT_ARRANGEMENTS (every split of them enumerated, ties
+    arrangements of the pooled values number at most EXACT_ARRANGEMENTS (every split of them counted, ties
     as they fell: a normal approximation can give small samples a p below any the test could reach), else
     the normal approximation with tie correction and continuity correction. U counts the pairs with x > y,
     ties as one half.
