@@ -5,7 +5,8 @@
 # it every finished cell of methods 1-8 of studies/open and studies/ks-lamp that this checkout has
 # committed and it lacks (so they are skipped, not run again), and starts the study in the
 # background unless it runs already. A fresh machine lost the running cell's checkpoint: that cell
-# starts over. Only cells are copied: this checkout's studies/open/study.yaml lists methods 11 and
+# starts over, unless research/carry_checkpoints.sh (started here beside the study) carried its checkpoint.
+# Only cells are copied: this checkout's studies/open/study.yaml lists methods 11 and
 # 12, which the pinned commit does not know, so the worktree keeps its own (the study grows it by
 # methods 3-5 itself); studies/ks-lamp, made after the pinned commit, takes this checkout's.
 # Then, from this checkout: bash research/commit_study_cells.sh --from WORKTREE "message".
@@ -33,6 +34,9 @@ for study in open ks-lamp; do
   done
 done
 
+# a cell in flight on the last machine: its carried checkpoint put back where this machine lacks it
+PYTHON="$wt/.venv/bin/python" bash research/carry_checkpoints.sh "$wt" --restore
+
 if pgrep -f "bash research/layout_study.sh" > /dev/null; then
   echo "layout_study.sh runs already"
 else
@@ -40,4 +44,8 @@ else
   # would keep a subshell holding this script's stdout, so a caller piping it waited for the study
   (cd "$wt" && { PYTHON=.venv/bin/python setsid nohup bash research/layout_study.sh < /dev/null >> layout_study.log 2>&1 & })
   echo "started: tail -f $wt/layout_study.log"
+fi
+if ! pgrep -f "bash research/carry_checkpoints.sh" > /dev/null; then
+  { setsid nohup bash research/carry_checkpoints.sh "$wt" < /dev/null >> "$wt/layout_study.log" 2>&1 & }
+  echo "carrying the running cells' checkpoints every 5 minutes (research/carry_checkpoints.sh)"
 fi
