@@ -20,8 +20,9 @@ carry() {
       rm -f "$cell/checkpoint.carried.npz"  # finished: nothing to carry
     elif [ -f "$cell/checkpoint.npz" ]; then
       # the study replaces checkpoint.npz by a rename, so this reads a whole one; so does a reader of the copy
-      cp "$cell/checkpoint.npz" "$cell/.checkpoint.carried.part"
-      mv "$cell/.checkpoint.carried.part" "$cell/checkpoint.carried.npz"
+      { cp "$cell/checkpoint.npz" "$cell/.checkpoint.carried.part" &&
+        mv "$cell/.checkpoint.carried.part" "$cell/checkpoint.carried.npz"; } ||
+        echo "carry_checkpoints.sh: ${cell}checkpoint.npz not copied this time" >&2  # the loop goes on
     fi
   done
 }
