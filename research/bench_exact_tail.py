@@ -18,6 +18,7 @@ import numpy as np
 from khepmj.cli import common as cli
 from khepmj.errors import KhepmjError
 from khepmj.study.stats import _exact_tail_with_ties as counted
+from khepmj.study.stats import mann_whitney_greater  # its U
 
 
 def listed(both: np.ndarray, n1: int, u: float) -> float:
@@ -28,10 +29,6 @@ def listed(both: np.ndarray, n1: int, u: float) -> float:
     splits = np.array(list(itertools.combinations(range(len(both)), n1)), dtype=np.intp)
     twice_u = twice_rank[splits].sum(axis=1) - n1 * (n1 + 1)
     return float((twice_u >= round(2 * u)).mean())
-
-
-def u_of(x: np.ndarray, y: np.ndarray) -> float:
-    return float((x[:, None] > y[None, :]).sum() + 0.5 * (x[:, None] == y[None, :]).sum())
 
 
 def main() -> int:
@@ -45,7 +42,7 @@ def main() -> int:
     for _ in range(args.samples):
         n1, n2 = rng.integers(2, 11, 2)
         x, y = rng.integers(0, rng.integers(2, 8), n1) / 4, rng.integers(0, 6, n2) / 4
-        both, u = np.concatenate([x, y]), u_of(x, y)
+        both, u = np.concatenate([x, y]), mann_whitney_greater(x, y)[0]
         for threshold in (u, 0.0, n1 * n2, n1 * n2 / 2, u + 0.5):
             a, b = listed(both, n1, threshold), counted(both, n1, threshold)
             if a != b:
@@ -54,7 +51,7 @@ def main() -> int:
     print(f"{compared} tails of {args.samples} tied pairs: the same float from both")
     x = np.r_[np.ones(4), np.linspace(0.5, 0.9, 6)]  # two samples of 10 with ties, as two methods' runs
     y = np.r_[np.ones(2), np.linspace(0.2, 0.8, 8)]
-    both, u = np.concatenate([x, y]), u_of(x, y)
+    both, u = np.concatenate([x, y]), mann_whitney_greater(x, y)[0]
     times = {"listed": [], "counted": []}
     for _ in range(9):
         for name, tail in (("listed", listed), ("counted", counted)):

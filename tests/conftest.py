@@ -41,12 +41,13 @@ def local_ray():
     machine may have: a call waits until both its CPUs are free (a killed actor hands its CPU back a moment
     later) and returns its address, for a subprocess to join with --ray-address."""
     ray = pytest.importorskip("ray")  # only a guard for machines without the `ray` extra
-    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)
+    cpus = 2
+    ray.init(address="local", num_cpus=cpus, include_dashboard=False, log_to_driver=False)
     address = ray.get_runtime_context().gcs_address
 
     def idle(timeout_s: float = 60.0) -> str:
         deadline = time.monotonic() + timeout_s
-        while ray.available_resources().get("CPU", 0) < 2:
+        while ray.available_resources().get("CPU", 0) < cpus:
             assert time.monotonic() < deadline, f"the test Ray's CPUs were not free within {timeout_s:.0f} s"
             time.sleep(0.05)
         return address
