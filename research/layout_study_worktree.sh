@@ -5,7 +5,8 @@
 # it every finished cell of methods 1-8 of studies/open and studies/ks-lamp that this checkout has
 # committed and it lacks (so they are skipped, not run again), and starts the study in the
 # background unless it runs already. A fresh machine lost the running cell's checkpoint: that cell
-# starts over, unless research/carry_checkpoints.sh (started here beside the study) carried its checkpoint.
+# starts over, unless research/carry_checkpoints.sh (started here beside the study) carried its checkpoint
+# (into the worktree, and mirrored into this checkout's .carried/ for a machine that lost the worktree).
 # Only cells are copied: this checkout's studies/open/study.yaml lists methods 11 and
 # 12, which the pinned commit does not know, so the worktree keeps its own (the study grows it by
 # methods 3-5 itself); studies/ks-lamp, made after the pinned commit, takes this checkout's.
@@ -34,7 +35,8 @@ for study in open ks-lamp; do
   done
 done
 
-# a cell in flight on the last machine: its carried checkpoint put back where this machine lacks it
+# a cell in flight on the last machine: its mirror copied back and its carried checkpoint put back where
+# this machine lacks them
 PYTHON="$wt/.venv/bin/python" bash research/carry_checkpoints.sh "$wt" --restore
 
 if pgrep -f "bash research/layout_study.sh" > /dev/null; then
