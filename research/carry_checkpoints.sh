@@ -19,9 +19,12 @@ PY=${PYTHON:-python3}
 EVERY_S=300
 mirror=${CARRY_TO:-"$(cd "$(dirname "$0")/.." && pwd)/.carried"}
 
+name_of() { echo "$(basename "$(dirname "$1")")/$(basename "$1")"; }  # STUDY/CELL of a cell's folder
+part_of() { echo "$(dirname "$1")/.$(basename "$1").part"; }  # hidden: no glob of cells matches it
+
 carry() {
   for cell in "$wt"/studies/*/m*-s*/; do
-    name=$(basename "$(dirname "$cell")")/$(basename "$cell")
+    name=$(name_of "$cell")
     if [ -f "$cell/success.json" ]; then
       rm -f "$cell/checkpoint.carried.npz"  # finished: nothing to carry
       rm -rf "${mirror:?}/$name"
@@ -39,9 +42,8 @@ carry() {
 # the carried checkpoint first, the files the study appends to after it: the mirror's log then holds
 # every generation before its checkpoint (rows past it are dropped at the resume)
 mirror_cell() {
-  local cell=$1 to=$2
-  local part
-  part=$(dirname "$to")/.$(basename "$to").part  # hidden: no glob of cells matches it
+  local cell=$1 to=$2 part
+  part=$(part_of "$to")
   rm -rf "$part" && mkdir -p "$part"
   cp "$cell/checkpoint.carried.npz" "$part/"
   for f in "$cell"/*; do
@@ -53,10 +55,10 @@ mirror_cell() {
 restore() {
   for kept in "$mirror"/*/m*-s*/; do
     [ -d "$kept" ] || continue
-    name=$(basename "$(dirname "$kept")")/$(basename "$kept")
+    name=$(name_of "$kept")
     cell=$wt/studies/$name
     [ ! -e "$cell" ] || continue  # the worktree's own copy is at least as new
-    part=$(dirname "$cell")/.$(basename "$cell").part
+    part=$(part_of "$cell")
     mkdir -p "$(dirname "$cell")" && rm -rf "$part"
     cp -a "$kept" "$part" && mv "$part" "$cell"
     echo "copied studies/$name from $(basename "$mirror")/ (the worktree was lost with the last machine)"
